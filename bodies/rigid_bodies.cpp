@@ -5,6 +5,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace flotsam {
 
@@ -67,10 +69,11 @@ template <int Dim>
 RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const Vec<Dim>& gravity, double depth,
                               double dx, const Vec<Dim>& origin, const Vec<Dim>& size, const std::vector<bool>& walls)
     : gravity_(to3<Dim>(gravity)), depth_(depth), dx_(dx) {
-  world_ = std::make_unique<BulletWorld>(gravity_, Dim == 2);
+  const bool bullet = std::any_of(inputs.begin(), inputs.end(), [](const auto& in) { return in.coupling != "koshizuka-oka"; });
+  if (bullet) world_ = std::make_unique<BulletWorld>(gravity_, Dim == 2);
   // Tank walls as static slabs outside the water's faces, from the same scene geometry as the wall particles.
   const double margin = 0.1 * dx;
-  for (int d = 0; d < Dim; ++d)
+  for (int d = 0; d < Dim && world_; ++d)
     for (int side = 0; side < 2; ++side) {
       if (!walls[2 * d + side]) continue;
       Vec3 half = Vec3::Zero(), centre = Vec3::Zero();
@@ -112,10 +115,13 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
       b.volume = b.shape.volume(depth);
       b.mass = in.mass > 0 ? in.mass : in.density * b.volume;
     }
-    auto shape = b.shape.bullet_shape(depth, margin);
-    if (!in.mesh) b.inertia = BulletWorld::local_inertia(*shape, b.mass);
-    b.strong = in.coupling != "bullet-explicit";
-    world_->add_body(std::move(shape), b.mass, b.inertia, b.state, in.friction, in.restitution);
+    b.passive = in.coupling == "koshizuka-oka";
+    b.strong = in.coupling == "bullet";
+    if (!b.passive) {
+      auto shape = b.shape.bullet_shape(depth, margin);
+      if (!in.mesh) b.inertia = BulletWorld::local_inertia(*shape, b.mass);
+      b.bullet = world_->add_body(std::move(shape), b.mass, b.inertia, b.state, in.friction, in.restitution);
+    }  // a passive body's inertia is its particles' (add_particles)
     bodies_.push_back(std::move(b));
   }
   previous_.resize(bodies_.size());
@@ -127,7 +133,24 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
   // of its particles makes way: the water around a body keeps its lattice right up to the surface, so no
   // ring of missing particles (which would read as a free surface) opens around it.
   std::vector<std::vector<Vec<Dim>>> samples(bodies_.size()), normals(bodies_.size());
-  for (std::size_t k = 0; k < bodies_.size(); ++k) sample_body(bodies_[k].shape, dx_, support, samples[k], normals[k]);
+  for (std::size_t k = 0; k < bodies_.size(); ++k) {
+    auto& b = bodies_[k];
+    // a passive solid is fluid to the projection all through: filled, not a shell
+    sample_body(b.shape, dx_, b.passive ? std::numeric_limits<double>::infinity() : support, samples[k], normals[k]);
+    if (!b.passive) continue;
+    // Its centre is its particles' centroid (where the rigid projection's angular momentum is taken);
+    // its inertia and density are its particles'.
+    Vec<Dim> centroid = Vec<Dim>::Zero();
+    for (const auto& q : samples[k]) centroid += q;
+    centroid /= static_cast<double>(samples[k].size());
+    std::vector<Vec3> q3;
+    for (auto& q : samples[k]) q -= centroid, q3.push_back(to3<Dim>(q));
+    b.state.position += b.state.orientation * to3<Dim>(centroid);
+    b.particle_inertia = particle_inertia(q3);
+    const double particle_mass = b.mass / static_cast<double>(samples[k].size());
+    b.inertia = b.particle_inertia.diagonal() * particle_mass;
+    b.solid_density = particle_mass / (std::pow(dx_, Dim) * (Dim == 2 ? depth_ : 1.0));
+  }
   p.retain([&](std::size_t i) {
     if (p.kind[i] != ParticleKind::water) return true;
     for (std::size_t k = 0; k < bodies_.size(); ++k) {
@@ -144,7 +167,8 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
   });
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     for (std::size_t s = 0; s < samples[k].size(); ++s) {
-      p.add(Vec<Dim>::Zero(), ParticleKind::body);
+      p.add(Vec<Dim>::Zero(), bodies_[k].passive ? ParticleKind::solid : ParticleKind::body);
+      p.material_density.back() = bodies_[k].solid_density;  // 0 for a Bullet body: the water's, set later
       p.body.back() = static_cast<std::int32_t>(k);
       p.local.back() = samples[k][s];
       p.local_normal.back() = normals[k][s];
@@ -177,6 +201,7 @@ void RigidBodies<Dim>::gather_wrench(const Particles<Dim>& p, const std::vector<
   // 2D forces are per metre of depth
   const double scale = Dim == 2 ? depth_ : 1.0;
   for (std::size_t b = 0; b < nb; ++b) {
+    if (bodies_[b].passive) continue;  // its wrench is its momentum's change (move_passive_solids)
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
     for (int t = 0; t < threads; ++t) f += partial_force_[t * nb + b], tq += partial_torque_[t * nb + b];
     bodies_[b].force = scale * f;
@@ -186,14 +211,17 @@ void RigidBodies<Dim>::gather_wrench(const Particles<Dim>& p, const std::vector<
 
 template <int Dim>
 void RigidBodies<Dim>::step(double dt) {
+  if (!world_) return;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    if (bodies_[b].passive) continue;
     previous_[b] = bodies_[b].state;
-    world_->apply(static_cast<int>(b), bodies_[b].force, bodies_[b].torque);
+    world_->apply(bodies_[b].bullet, bodies_[b].force, bodies_[b].torque);
   }
   world_->step(dt);
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     auto& body = bodies_[b];
-    body.state = world_->state(static_cast<int>(b));
+    if (body.passive) continue;
+    body.state = world_->state(body.bullet);
     body.acceleration = (body.state.velocity - previous_[b].velocity) / dt;
     // What is not the water's push or gravity was Bullet's contacts.
     body.contact_force = body.mass * (body.acceleration - gravity_) - body.force;
@@ -222,6 +250,64 @@ void RigidBodies<Dim>::place_particles(Particles<Dim>& p) const {
     p.velocity[i] = from3<Dim>(s.velocity + s.angular_velocity.cross(r));
     p.acceleration[i] = from3<Dim>(point_acceleration(bodies_[b], r));
   }
+}
+
+template <int Dim>
+void RigidBodies<Dim>::move_passive_solids(Particles<Dim>& p, double dt) {
+  // One pass over the particles: per-thread sums per body, added up in thread order (reproducible).
+  const std::size_t nb = bodies_.size();
+  const int threads = omp_get_max_threads();
+  partial_moments_.assign(threads * nb, SolidMoments{});
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num();
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      if (p.kind[i] != ParticleKind::solid) continue;
+      const std::int32_t b = p.body[i];
+      partial_moments_[t * nb + b].add(to3<Dim>(p.position[i]) - bodies_[b].state.position, to3<Dim>(p.velocity[i]));
+    }
+  }
+  for (std::size_t b = 0; b < nb; ++b) {
+    auto& body = bodies_[b];
+    if (!body.passive) continue;
+    SolidMoments m;
+    for (int t = 0; t < threads; ++t) m += partial_moments_[t * nb + b];
+    const Eigen::Matrix3d R = body.state.orientation.toRotationMatrix();
+    const Eigen::Matrix3d inertia = R * body.particle_inertia * R.transpose();  // world frame, per particle mass
+    const RigidMotion motion = rigid_motion(m, inertia, Dim == 2);
+    const double particle_mass = body.mass / static_cast<double>(body.particles);
+    // What the water did to the body over the step: its change of momentum less gravity's share.
+    body.acceleration = (motion.velocity - body.state.velocity) / dt;
+    body.angular_acceleration = (motion.angular_velocity - body.state.angular_velocity) / dt;
+    body.force = body.mass * (body.acceleration - gravity_);
+    body.torque = particle_mass * inertia * body.angular_acceleration;
+    body.contact_force = body.contact_torque = Vec3::Zero();
+    // Moved as the water is, with the velocity at the end of the step. What the body keeps is its angular
+    // momentum: turned, an asymmetric body's inertia changes, and so does its angular velocity (keeping
+    // omega instead would drop the gyroscopic term of Euler's equations: no torque-free precession).
+    // The turn is by the angular velocity at mid-step (implicit midpoint, a few fixed-point passes:
+    // second order; turning by the start's gave a precessing brick 1.5 % of its spin wrong after 0.5 s).
+    const Vec3 angular_momentum = inertia * motion.angular_velocity;
+    const Quaternion start = body.state.orientation;
+    auto omega_at = [&](const Quaternion& q) {
+      const Eigen::Matrix3d Rq = q.toRotationMatrix();
+      return angular_velocity(angular_momentum, Rq * body.particle_inertia * Rq.transpose(), Dim == 2);
+    };
+    Vec3 omega_mid = motion.angular_velocity;
+    for (int pass = 0; pass < (Dim == 2 ? 0 : 3); ++pass) omega_mid = omega_at(rotated(start, omega_mid, 0.5 * dt));
+    body.state.velocity = motion.velocity;
+    body.state.position += dt * motion.velocity;
+    body.state.orientation = rotated(start, omega_mid, dt);
+    body.state.angular_velocity = omega_at(body.state.orientation);
+  }
+  place_particles(p);
+}
+
+template <int Dim>
+bool RigidBodies<Dim>::any_passive() const {
+  return std::any_of(bodies_.begin(), bodies_.end(), [](const auto& b) { return b.passive; });
 }
 
 template <int Dim>

@@ -1,14 +1,19 @@
-// The rigid bodies of a run, coupled to the water through Bullet (explicit hand-off):
-//   the water's force on each body particle (the exact opposite of what the water receives from it) is
-//   summed per body into a force and a torque about the centre of mass; Bullet integrates the body over
-//   the step with that wrench, gravity and its contacts; the body particles are then placed from the
-//   body's transform, with its rigid velocity and acceleration, for the next pressure solve.
+// The rigid bodies of a run, each with one of two couplings to the water:
+//   Bullet (coupling bullet, strongly coupled, or bullet-explicit): the water's force on each body
+//   particle is summed per body into a force and a torque about the centre of mass; Bullet integrates the
+//   body over the step with that wrench, gravity and its contacts; the body particles are then placed
+//   from the body's transform, with its rigid velocity and acceleration, for the next pressure solve.
+//   Koshizuka-Oka (coupling koshizuka-oka, ISPH only): the body is filled with particles that the
+//   projection solves as fluid of the body's density; their velocities are then made rigid
+//   (passive_solid.hpp) and the body moved. Such a body meets walls and other bodies only through the
+//   pressure of the particles between them; a run whose bodies are all of this kind has no Bullet world.
 #pragma once
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "bullet_world.hpp"
+#include "passive_solid.hpp"
 #include "particles.hpp"
 #include "shape.hpp"
 
@@ -40,7 +45,13 @@ struct RigidBody {
   Vec3 contact_torque = Vec3::Zero();                // the same, torque about the centre of mass
   // The acceleration the pressure solve sees the body with (strong coupling: the converged one).
   Vec3 acceleration = Vec3::Zero(), angular_acceleration = Vec3::Zero();
-  bool strong = true;  // coupling bullet (strong) or bullet-explicit
+  bool strong = true;    // coupling bullet (strong) or bullet-explicit
+  bool passive = false;  // coupling koshizuka-oka
+  int bullet = -1;       // the body's index in the Bullet world (-1: passive)
+  // Passive: the inertia of its particles per unit particle mass, body frame (passive_solid.hpp), and the
+  // density they carry (the body's mass over its particles' volume).
+  Eigen::Matrix3d particle_inertia = Eigen::Matrix3d::Zero();
+  double solid_density = 0;
   std::size_t particles = 0;
 };
 
@@ -59,6 +70,13 @@ class RigidBodies {
                      const std::vector<std::int32_t>& reaction_body);
   void step(double dt);  // Bullet: wrench, gravity, contacts over dt
   void place_particles(Particles<Dim>& p) const;  // pose, rigid velocity and acceleration
+  // Passive solids: the rigid motion of the velocities the projection gave their particles, the body
+  // moved over dt with it, and its particles placed; force and torque are the rates of change of the
+  // body's momentum and angular momentum less gravity.
+  void move_passive_solids(Particles<Dim>& p, double dt);
+
+  bool has_bullet() const { return world_ != nullptr; }  // some body is coupled through Bullet
+  bool any_passive() const;
 
   // Strong coupling, one sub-iteration: the accelerations that the last wrench (with the last step's
   // contact force) implies, against the trial ones; returns the largest residual, m/s^2 (angular
@@ -77,6 +95,7 @@ class RigidBodies {
   Vec3 gravity_;
   double depth_, dx_;
   std::vector<Vec3> partial_force_, partial_torque_;  // per thread x body, reduced in thread order
+  std::vector<SolidMoments> partial_moments_;        // the same, for the passive solids
   std::vector<double> residual_, last_residual_;  // Aitken: stacked (a, alpha * gyration) per body
   double omega_ = 0.5;  // Aitken's relaxation, carried from step to step
   int iteration_ = 0;

@@ -80,7 +80,7 @@ void Isph<Dim>::predictor(double dt) {
   }
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (p_.kind[i] == ParticleKind::water) p_.velocity[i] += dt * p_.acceleration[i];
+    if (is_fluid(p_.kind[i])) p_.velocity[i] += dt * p_.acceleration[i];
 }
 
 template <int Dim>
@@ -120,8 +120,9 @@ void Isph<Dim>::pressure_acceleration() {
   pressure_acceleration_.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (p_.kind[i] == ParticleKind::water)  // applied in advance()
-      pressure_acceleration_[i] = -pressure_gradient(p_, neighbours_, kernel_, correction_[i], i) / par_.rho0;
+    if (is_fluid(p_.kind[i]))  // applied in advance(); a solid's particle: over its body's density
+      pressure_acceleration_[i] =
+          -pressure_gradient(p_, neighbours_, kernel_, correction_[i], i) / p_.material_density[i];
   if (par_.body_reactions) {
     // The water's pressure on the body: the symmetric pair form, -m c (P_i + P_j) grad_j W_ji per pair,
     // whose sum over the body is the discrete surface integral of the pressure (buoyancy included). The
@@ -132,7 +133,7 @@ void Isph<Dim>::pressure_acceleration() {
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t j = 0; j < n; ++j) {
       reaction_[j] = viscous_reaction_[j];
-      reaction_body_[j] = p_.body[j];
+      reaction_body_[j] = p_.kind[j] == ParticleKind::body ? p_.body[j] : -1;  // not a passive solid's
       if (p_.kind[j] != ParticleKind::body) continue;
       const double Pj = p_.pressure[j];
       for_each_neighbour(p_, neighbours_, j, [&](std::uint32_t i, const Vec<Dim>& xji, double r) {
@@ -150,14 +151,17 @@ void Isph<Dim>::advance(double dt) {
   // impermeability u.n >= u_w.n is imposed directly once they are closer to the wall surface than the
   // first row of water at rest (dx / 2), i.e. the Neumann condition where no pressure is solved.
   const double dx = dx_;
+  // A passive solid's particles take the projected velocity too (their body then makes it rigid and moves
+  // them: bodies/passive_solid.hpp); being fluid to the projection, they are not walls to the water here.
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p_.kind[i] != ParticleKind::water) continue;
+    if (!is_fluid(p_.kind[i])) continue;
     p_.velocity[i] += dt * pressure_acceleration_[i];
+    if (p_.kind[i] != ParticleKind::water) continue;
     if (p_.free_surface[i]) {
       // every wall within reach counts: in a corner, both walls' normals (and the corner diagonal)
       for_each_neighbour(p_, neighbours_, i, [&](std::uint32_t j, const Vec<Dim>& xij, double) {
-        if (p_.kind[j] == ParticleKind::water) return;
+        if (is_fluid(p_.kind[j])) return;
         const Vec<Dim>& nw = p_.normal[j];
         if (nw.dot(xij) - 0.5 * dx >= 0.5 * dx) return;  // farther from this wall's surface than dx / 2
         const double un = (p_.velocity[i] - p_.velocity[j]).dot(nw);

@@ -9,7 +9,13 @@
 namespace flotsam {
 
 // Written as the HDF5 `kind` dataset: keep the values stable.
-enum class ParticleKind : std::uint8_t { water = 0, wall = 1, body = 2 };
+//   body:  the boundary particles of a Bullet body (a moving wall to the water);
+//   solid: the particles of a Koshizuka-Oka passively moving solid, solved as fluid of the body's density
+//          and then given the body's rigid motion (bodies/passive_solid.hpp).
+enum class ParticleKind : std::uint8_t { water = 0, wall = 1, body = 2, solid = 3 };
+
+// Takes part in the flow equations (predictor, pressure solve, pressure gradient) as fluid.
+inline bool is_fluid(ParticleKind k) { return k == ParticleKind::water || k == ParticleKind::solid; }
 
 template <int Dim>
 struct Particles {
@@ -21,14 +27,15 @@ struct Particles {
   std::vector<V> normal;        // wall: unit normal into the water; water: zero
   std::vector<double> pressure;
   std::vector<double> density;  // kernel summation density
+  std::vector<double> material_density;  // rho0 of the water; a solid particle's: its body's density
   std::vector<std::uint8_t> free_surface;
   std::vector<ParticleKind> kind;
   std::vector<std::uint32_t> id;  // stable identity: particles are re-sorted for locality
-  std::vector<std::int32_t> body;  // body particles: their body's index; -1 for water and walls
-  std::vector<V> local;            // body particles: position in the body's frame (about its centre of mass)
-  std::vector<V> local_normal;     // body particles: outward normal of the nearest surface, body frame
+  std::vector<std::int32_t> body;  // body and solid particles: their body's index; -1 for water and walls
+  std::vector<V> local;            // body and solid particles: position in the body's frame (about its centre of mass)
+  std::vector<V> local_normal;     // body and solid particles: outward normal of the nearest surface, body frame
 
-  double mass = 0;    // every particle carries rho0 * dx^Dim
+  double mass = 0;    // of a water particle, rho0 V (a solid particle's is material_density V)
   double volume = 0;  // dx^Dim
 
   std::size_t size() const { return position.size(); }
@@ -41,6 +48,7 @@ struct Particles {
     normal.push_back(n);
     pressure.push_back(0.0);
     density.push_back(0.0);
+    material_density.push_back(0.0);
     free_surface.push_back(0);
     kind.push_back(k);
     body.push_back(-1);
@@ -63,6 +71,7 @@ struct Particles {
     permute(normal, order, scratch_vec_);
     permute(pressure, order, scratch_double_);
     permute(density, order, scratch_double_);
+    permute(material_density, order, scratch_double_);
     permute(free_surface, order, scratch_u8_);
     permute(kind, order, scratch_kind_);
     permute(id, order, scratch_u32_);
@@ -84,7 +93,7 @@ struct Particles {
       for (auto i : order) out.push_back(field[i]);
       field.swap(out);
     };
-    take(position), take(velocity), take(acceleration), take(normal), take(pressure), take(density);
+    take(position), take(velocity), take(acceleration), take(normal), take(pressure), take(density), take(material_density);
     take(free_surface), take(kind), take(body), take(local), take(local_normal);
     id.resize(order.size());
     for (std::size_t i = 0; i < order.size(); ++i) id[i] = static_cast<std::uint32_t>(i);

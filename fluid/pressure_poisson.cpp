@@ -17,12 +17,12 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
   row_of_.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)
-    row_of_[i] = p.kind[i] == ParticleKind::water && !p.free_surface[i] ? 0 : -1;
+    row_of_[i] = is_fluid(p.kind[i]) && !p.free_surface[i] ? 0 : -1;
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p.kind[i] != ParticleKind::water) continue;
+    if (!is_fluid(p.kind[i])) continue;
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>&, double) {
-      if (p.kind[j] != ParticleKind::water) std::atomic_ref<std::int32_t>(row_of_[j]).store(0, std::memory_order_relaxed);
+      if (!is_fluid(p.kind[j])) std::atomic_ref<std::int32_t>(row_of_[j]).store(0, std::memory_order_relaxed);
     });
   }
   particle_of_.clear();
@@ -43,7 +43,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t row = 0; row < m; ++row) {
     const std::uint32_t i = particle_of_[row];
-    const bool water = p.kind[i] == ParticleKind::water;
+    const bool water = is_fluid(p.kind[i]);  // a water row (or a passive solid's, alike)
     double diag = 0, b = 0, div = 0;  // div: of u* over the water (water rows)
     double known = 0;                  // sum of a_ij P_j over the Dirichlet (free-surface) neighbours
     double approach_sum = 0, depth_sum = 0;  // wall rows: weighted approach velocity and depth of the water
@@ -53,15 +53,15 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
     const Vec<Dim> wall_g = water ? Vec<Dim>::Zero() : Vec<Dim>(gravity - p.acceleration[i]);
     const Vec<Dim> n_w = p.normal[i];
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
-      const bool water_j = p.kind[j] == ParticleKind::water;
+      const bool water_j = is_fluid(p.kind[j]);
       if (!water && !water_j) return;  // a wall row averages over water only
-      const double a = laplacian_weight(k, p.volume, r);
+      const double a = laplacian_weight(k, p.volume, r) * density_weight(p, i, j, rho0);
       diag += a;
       if (water) {
         // a body moves the water with it: its particles' velocities take part in the divergence
-        if (water_j || p.kind[j] == ParticleKind::body) div += divergence_term(p, k, i, j, xij, r);
+        if (p.kind[j] != ParticleKind::wall) div += divergence_term(p, k, i, j, xij, r);
       } else {
-        b += rho0 * a * wall_g.dot(xij);
+        b += p.material_density[j] * a * wall_g.dot(xij);
         const Vec<Dim> u_rel = p.velocity[j] - dt * p.acceleration[j] - p.velocity[i];  // u^n_f - u_w
         approach_sum -= a * u_rel.dot(n_w);
         depth_sum -= a * n_w.dot(xij);
@@ -115,9 +115,9 @@ void PressurePoisson<Dim>::update_moving_rows(const Particles<Dim>& p, const Nei
     const Vec<Dim> wall_g = gravity - p.acceleration[i];
     double b = 0;
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
-      if (p.kind[j] != ParticleKind::water) return;
-      const double a = laplacian_weight(k, p.volume, r);
-      b += rho0 * a * wall_g.dot(xij);
+      if (!is_fluid(p.kind[j])) return;
+      const double a = laplacian_weight(k, p.volume, r) * density_weight(p, i, j, rho0);
+      b += p.material_density[j] * a * wall_g.dot(xij);
       if (row_of_[j] < 0) b += a * p.pressure[j];
     });
     b_[row] = b;
@@ -188,12 +188,12 @@ void PressurePoisson<Dim>::set_free_surface_pressure(Particles<Dim>& p, const Ne
   surface_pressure_.resize(n);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p.kind[i] == ParticleKind::water && p.free_surface[i])  // the corrector's gradient
+    if (is_fluid(p.kind[i]) && p.free_surface[i])  // the corrector's gradient
       surface_pressure_[i] = 0.5 * dx * pressure_gradient(p, nl, k, correction[i], i).norm();
   }
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (p.kind[i] == ParticleKind::water && p.free_surface[i]) p.pressure[i] = surface_pressure_[i];
+    if (is_fluid(p.kind[i]) && p.free_surface[i]) p.pressure[i] = surface_pressure_[i];
 }
 
 template <int Dim>
@@ -206,10 +206,10 @@ SolveReport PressurePoisson<Dim>::solve(PressureSolver& solver, Particles<Dim>& 
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (p.kind[i] == ParticleKind::water && row_of_[i] >= 0) p.pressure[i] = std::max(x_[row_of_[i]], 0.0);
+    if (is_fluid(p.kind[i]) && row_of_[i] >= 0) p.pressure[i] = std::max(x_[row_of_[i]], 0.0);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p.kind[i] == ParticleKind::water) continue;
+    if (is_fluid(p.kind[i])) continue;
     const std::int32_t row = row_of_[i];
     if (row < 0 || pin_[row]) {
       p.pressure[i] = 0.0;

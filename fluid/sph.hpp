@@ -35,15 +35,26 @@ inline double laplacian_weight(const Kernel<Dim>& k, double volume, double r) {
   return -2.0 * volume * k.F(r) * r * r / (r * r + eta2);
 }
 
-// Kernel summation density of the water over all its neighbours (water, walls, bodies). Walls keep the
-// reference density they were given: nothing reads theirs, and they are most of the particles of a tank.
+// The pair weight of the variable-density pressure Laplacian rho0 div(grad P / rho): 2 rho0 / (rho_i + rho_j)
+// with the material densities; 1 between water, walls and Bullet bodies, so only pairs with a passive
+// solid's particle differ. Symmetric: the pressure system stays symmetric positive definite.
+template <int Dim>
+inline double density_weight(const Particles<Dim>& p, std::size_t i, std::size_t j, double rho0) {
+  if (p.kind[i] != ParticleKind::solid && p.kind[j] != ParticleKind::solid) return 1.0;
+  return 2.0 * rho0 / (p.material_density[i] + p.material_density[j]);
+}
+
+// Kernel summation density of the water (and of passive solids' particles, which the projection treats
+// as fluid) over all its neighbours (water, walls, bodies), in units of the water's particle mass: a
+// number density. Walls keep the reference density they were given: nothing reads theirs, and they are
+// most of the particles of a tank.
 template <int Dim>
 void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   const double self = k.W(0.0);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p.kind[i] != ParticleKind::water) continue;
+    if (!is_fluid(p.kind[i])) continue;
     double sum = self;
     for_each_neighbour(p, nl, i, [&](std::uint32_t, const Vec<Dim>&, double r) { sum += k.W(r); });
     p.density[i] = p.mass * sum;
@@ -57,31 +68,37 @@ void mark_free_surface(Particles<Dim>& p, double rho0, double beta) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)
-    p.free_surface[i] = p.kind[i] == ParticleKind::water && p.density[i] < beta * rho0;
+    p.free_surface[i] = is_fluid(p.kind[i]) && p.density[i] < beta * rho0;
 }
 
 // Predictor acceleration of the water: nu lap(u) + g. Walls enter with their own velocity (no slip).
 // With an eddy viscosity nu_t (eddy_viscosity.hpp) a water pair diffuses with nu + (nu_t,i + nu_t,j) / 2,
-// symmetric so that the pair's momentum is kept, and a wall or body neighbour with nu + nu_t,i.
+// symmetric so that the pair's momentum is kept, and a pair of water and anything else with the water's
+// nu + nu_t (only water carries an eddy viscosity).
 template <int Dim>
 inline double pair_viscosity(const Particles<Dim>& p, double nu, const std::vector<double>* nu_t, std::size_t i,
                              std::size_t j) {
   if (!nu_t) return nu;
-  return nu + (p.kind[j] == ParticleKind::water ? 0.5 * ((*nu_t)[i] + (*nu_t)[j]) : (*nu_t)[i]);
+  const bool wi = p.kind[i] == ParticleKind::water, wj = p.kind[j] == ParticleKind::water;
+  return nu + (wi && wj ? 0.5 * ((*nu_t)[i] + (*nu_t)[j]) : wi ? (*nu_t)[i] : wj ? (*nu_t)[j] : 0.0);
 }
 
+// A passive solid's particle (fluid of its body's density rho_s) takes the same viscous force from its
+// neighbours as water would, so its acceleration is rho0 / rho_s of the water's: the pair's forces are
+// then exactly opposite, whatever the two densities.
 template <int Dim>
 void viscous_and_gravity(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
                          double nu, const Vec<Dim>& g, const std::vector<double>* nu_t = nullptr) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p.kind[i] != ParticleKind::water) continue;
+    if (!is_fluid(p.kind[i])) continue;
     Vec<Dim> lap = Vec<Dim>::Zero();
     const Vec<Dim>& ui = p.velocity[i];
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>&, double r) {
       lap += pair_viscosity(p, nu, nu_t, i, j) * laplacian_weight(k, p.volume, r) * (p.velocity[j] - ui);
     });
+    if (p.kind[i] == ParticleKind::solid) lap *= p.mass / (p.volume * p.material_density[i]);  // rho0 / rho_s
     p.acceleration[i] = lap + g;
   }
 }
@@ -126,7 +143,7 @@ void gradient_correction(const Particles<Dim>& p, const NeighbourList<Dim>& nl, 
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     M m = M::Zero();
-    if (p.kind[i] == ParticleKind::water)
+    if (is_fluid(p.kind[i]))
       for_each_neighbour(p, nl, i, [&](std::uint32_t, const Vec<Dim>& xij, double r) {
         m -= p.volume * k.F(r) * xij * xij.transpose();
       });

@@ -18,13 +18,20 @@ namespace {
 template <int Dim>
 void print_plan(const Simulation<Dim>& sim) {
   const auto& p = sim.particles();
-  fmt::print("particles: {} water, {} wall, {} body ({} in all); h = {:.6g} m\n", p.count(ParticleKind::water),
-             p.count(ParticleKind::wall), p.count(ParticleKind::body), p.size(), sim.smoothing_length());
-  if (const auto* b = sim.bodies())
-    for (const auto& body : b->bodies())
-      fmt::print("body {}: {} particles, mass {:.6g} kg, volume {:.6g} m^3, inertia [{:.4g}, {:.4g}, {:.4g}] kg m^2, {}\n",
+  fmt::print("particles: {} water, {} wall, {} body, {} solid ({} in all); h = {:.6g} m\n", p.count(ParticleKind::water),
+             p.count(ParticleKind::wall), p.count(ParticleKind::body), p.count(ParticleKind::solid), p.size(),
+             sim.smoothing_length());
+  if (const auto* b = sim.bodies()) {
+    for (const auto& body : b->bodies()) {
+      fmt::print("body {}: {} particles, mass {:.6g} kg, volume {:.6g} m^3, inertia [{:.4g}, {:.4g}, {:.4g}] kg m^2, {}",
                  body.input.name, body.particles, body.mass, body.volume, body.inertia[0], body.inertia[1],
                  body.inertia[2], body.input.coupling);
+      if (body.passive) fmt::print(" (filled, particles of density {:.6g} kg/m^3)", body.solid_density);
+      fmt::print("\n");
+    }
+    fmt::print("Bullet world: {}\n", b->has_bullet() ? "the tank's walls and the bullet bodies"
+                                                     : "none (every body is koshizuka-oka)");
+  }
   fmt::print("stages, each step:\n");
   for (const auto& s : sim.stages()) fmt::print("  {:<28} {}\n", s.name, s.what);
 }

@@ -541,9 +541,10 @@ Scene parse(const YAML::Node& root, const Context& c) {
       b.friction = number(m, "friction", "the friction coefficient", non_negative, 0.5);
       b.restitution = number(m, "restitution", "the restitution coefficient", {0.0, 1.0}, 0.0);
       b.coupling = choice(m, "coupling", {"bullet", "bullet-explicit", "koshizuka-oka"}, s.coupling);
-      if (b.coupling == "koshizuka-oka")
+      if (b.coupling == "koshizuka-oka" && s.fluid.model != "isph")
         fail(c, m.has("coupling") ? m.node()["coupling"] : top.node()["coupling"], m.has("coupling") ? p + ".coupling" : "coupling",
-             "the Koshizuka-Oka coupling is not available in this version; use bullet");
+             "the koshizuka-oka coupling solves the body's particles in the pressure projection: it needs "
+             "fluid.model: isph (under wcsph use bullet or bullet-explicit)");
       if (b.mesh) {  // the position places the file's origin: the centroid is what must lie in the tank
         const Eigen::Quaterniond q(b.orientation[0], b.orientation[1], b.orientation[2], b.orientation[3]);
         const Eigen::Vector3d centroid = Eigen::Vector3d(b.position[0], b.position[1], b.position[2]) +

@@ -64,8 +64,10 @@ Simulation<Dim>::Simulation(const Scene& scene)
   // Mass from the lattice sum, so that the resting lattice has summation density rho0 exactly.
   particles_.mass = rho0 / lattice_kernel_sum(kernel_, dx);
   particles_.volume = particles_.mass / rho0;
-  for (std::size_t i = 0; i < particles_.size(); ++i)
+  for (std::size_t i = 0; i < particles_.size(); ++i) {
     if (particles_.kind[i] != ParticleKind::water) particles_.density[i] = rho0;  // walls are not summed
+    if (particles_.kind[i] != ParticleKind::solid) particles_.material_density[i] = rho0;
+  }
 
   // The domain a particle may not leave: the tank with its walls, and three times the tank's size
   // beyond an open side (splash leaves an open top and falls back).
@@ -78,7 +80,10 @@ Simulation<Dim>::Simulation(const Scene& scene)
   const Vec<Dim> g = to_vec<Dim>(scene.gravity);
   up_ = g.norm() > 0 ? Vec<Dim>(-g / g.norm()) : Vec<Dim>(Vec<Dim>::Unit(Dim - 1));
   const double skin = scene.fluid.neighbour_skin * kernel_.h();
+  const bool bullet = bodies_ && bodies_->has_bullet();
   if (scene.fluid.model == "wcsph") {
+    if (bodies_ && bodies_->any_passive())  // the scene's validation says so first, with the file and line
+      throw std::runtime_error("the koshizuka-oka coupling needs fluid.model: isph");
     WcsphParameters<Dim> par;
     par.eos = {rho0, scene.fluid.wcsph.sound_speed, 7.0};
     par.nu = scene.fluid.viscosity;
@@ -91,7 +96,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
     par.delta = scene.fluid.wcsph.diffusion_coefficient;
     par.cfl = scene.fluid.wcsph.cfl;
     par.max_dt = scene.time.max_dt;
-    par.body_reactions = bodies_ != nullptr;
+    par.body_reactions = bullet;
     wcsph_ = std::make_unique<Wcsph<Dim>>(particles_, kernel_, par, skin);
     wcsph_->hydrostatic_start();
     assemble_wcsph_stages();
@@ -111,7 +116,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
     par.time_step.max_dt = scene.time.max_dt;
     par.shifting = scene.fluid.shifting;
     par.smagorinsky = scene.fluid.turbulence == "smagorinsky" ? scene.fluid.smagorinsky_constant : 0.0;
-    par.body_reactions = bodies_ != nullptr;
+    par.body_reactions = bullet;
     isph_ = std::make_unique<Isph<Dim>>(particles_, kernel_, par, skin);
     assemble_isph_stages();
     // Density and free surface of the initial state, for frame 0.
@@ -195,7 +200,10 @@ void Simulation<Dim>::assemble_isph_stages() {
       ++steps_;
     });
   } else {
-    add("pressure_poisson_assembly", "seed 000 eq. (1), one row per interior water and wetted wall particle",
+    add("pressure_poisson_assembly",
+        bodies_ && bodies_->any_passive()
+            ? "seed 000 eq. (1), one row per interior water and solid particle (variable density) and wetted wall particle"
+            : "seed 000 eq. (1), one row per interior water and wetted wall particle",
         [this, &f] { f.pressure_poisson_assembly(dt_); });
     add("pressure_poisson_solve", solve_what, [&f] { f.pressure_poisson_solve(); });
     add("corrector", "u = u* - dt grad P / rho0; x += dt u; clock advanced", [this, &f] {
@@ -237,6 +245,12 @@ void Simulation<Dim>::assemble_wcsph_stages() {
 template <int Dim>
 template <class Fluid>
 void Simulation<Dim>::add_body_stages(const Fluid& f, const std::string& wrench_what) {
+  if (bodies_->any_passive())
+    add_stage("passive_solid",
+              "Koshizuka-Oka: the solid particles' projected velocities made rigid (seed 000 eq. (2), with the "
+              "inertia tensor in 3D), the bodies moved, their particles placed",
+              [this] { bodies_->move_passive_solids(particles_, dt_); });
+  if (!bodies_->has_bullet()) return;
   add_stage("body_wrench", wrench_what,
             [this, &f] { bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body()); });
   add_stage("bullet_step", "Bullet: wrench, gravity and contacts over dt; body particles placed from the bodies",
@@ -296,8 +310,12 @@ void Simulation<Dim>::declare_output(Output& out) const {
     if (spec.mesh)
       shape = fmt::format("mesh: {} (scale {}; {} triangles, extent [{}, {}, {}] m)", spec.mesh_file, spec.mesh_scale,
                           spec.mesh->triangles.size(), spec.size[0], spec.size[1], spec.size[2]);
+    // a passive solid's inertia is its particles' (per unit particle mass times the particle's mass)
+    const Eigen::Matrix3d inertia = b.passive ? Eigen::Matrix3d(b.particle_inertia * (b.mass / b.particles))
+                                              : Eigen::Matrix3d(b.inertia.asDiagonal());
     attributes.push_back({b.input.name, shape, b.input.coupling, b.mass, b.volume,
-                          {b.inertia[0], 0, 0, 0, b.inertia[1], 0, 0, 0, b.inertia[2]},
+                          {inertia(0, 0), inertia(0, 1), inertia(0, 2), inertia(1, 0), inertia(1, 1), inertia(1, 2),
+                           inertia(2, 0), inertia(2, 1), inertia(2, 2)},
                           {b.shape_origin.x(), b.shape_origin.y(), b.shape_origin.z()},
                           {b.shape_axes.w(), b.shape_axes.x(), b.shape_axes.y(), b.shape_axes.z()}});
   }

@@ -2,7 +2,7 @@ find_package(Catch2 2 REQUIRED)
 include(Catch)
 add_executable(flotsam_tests main.cpp test_operators.cpp test_neighbours.cpp test_pressure_solvers.cpp
   test_scene_errors.cpp test_hydrostatic.cpp test_dam_break.cpp test_output.cpp test_wcsph.cpp test_buchner.cpp test_bodies.cpp
-  test_meshes.cpp test_damping.cpp test_eddy_viscosity.cpp)
+  test_meshes.cpp test_damping.cpp test_eddy_viscosity.cpp test_passive_solid.cpp)
 target_compile_definitions(flotsam_tests PRIVATE FLOTSAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(flotsam_tests PRIVATE flotsam_app bullet_dep Catch2::Catch2 flotsam_warnings)
 catch_discover_tests(flotsam_tests PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
@@ -30,3 +30,9 @@ if(PVBATCH)
     ${CMAKE_CURRENT_BINARY_DIR}/paraview_check.xdmf)
   set_tests_properties(paraview_reads_xdmf PROPERTIES FIXTURES_REQUIRED paraview_file)
 endif()
+
+# A scene whose bodies are all koshizuka-oka builds no Bullet world, and `flotsam check` says so.
+add_test(NAME check_passive_solids_need_no_bullet COMMAND flotsam check ${PROJECT_SOURCE_DIR}/scenes/water_entry_2d.yaml
+  --set coupling=koshizuka-oka)
+set_tests_properties(check_passive_solids_need_no_bullet PROPERTIES
+  PASS_REGULAR_EXPRESSION "Bullet world: none \\(every body is koshizuka-oka\\)")
