@@ -36,3 +36,13 @@ add_test(NAME check_passive_solids_need_no_bullet COMMAND flotsam check ${PROJEC
   --set coupling=koshizuka-oka)
 set_tests_properties(check_passive_solids_need_no_bullet PROPERTIES
   PASS_REGULAR_EXPRESSION "Bullet world: none \\(every body is koshizuka-oka\\)")
+
+# tools/compare_coupling.py runs a scene under the three couplings and tabulates the trajectories.
+find_program(DEBIAN_PYTHON /usr/bin/python3)
+if(DEBIAN_PYTHON)
+  add_test(NAME compare_coupling_tool COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/compare_coupling.py
+    ${PROJECT_SOURCE_DIR}/scenes/water_entry_2d.yaml --flotsam $<TARGET_FILE:flotsam>
+    --out ${CMAKE_CURRENT_BINARY_DIR}/compare_coupling --set time.end=0.02 --set output.every=0.01)
+  set_tests_properties(compare_coupling_tool PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+    PASS_REGULAR_EXPRESSION "\\| heavy \\| koshizuka-oka \\| \\[0\\.9[0-9]+, 0\\.5[0-9]+\\]")
+endif()

@@ -244,3 +244,40 @@ TEST_CASE("the koshizuka-oka coupling is refused under WCSPH with file, line and
   CHECK_THROWS_WITH(load_scene_text(text, "ko.yaml"),
                     Catch::Contains("ko.yaml:9:") && Catch::Contains("bodies[0].coupling") && Catch::Contains("fluid.model: isph"));
 }
+
+// Water and a passive solid exchange momentum through the projection: a circle moving through a free blob
+// of water (no walls, no gravity; the scene of the Bullet test in tests/test_bodies.cpp). The pressure
+// acceleration is the corrected difference form for water and solid particles alike, which is not
+// pairwise, so the total is kept only to the gradient's accuracy. Measured (0.1 s): the body passes 1.6 of
+// its 3.4 kg m/s to the water, and water plus body lose 0.70 % of the body's initial momentum (the Bullet
+// coupling, whose water and body take different forms of the pressure force, loses 4.4 %).
+TEST_CASE("water and a passive solid keep their total momentum to the gradient's accuracy", "[passive_solid]") {
+  const char* text = R"(name: momentum
+dimension: 2
+fluid: { model: isph, spacing: 0.01 }
+gravity: [0, 0]
+time: { end: 0.1 }
+tank: { size: [1.0, 1.0], walls: [] }
+coupling: koshizuka-oka
+water:
+  - box: { min: [0.3, 0.3], max: [0.7, 0.7] }
+bodies:
+  - { name: c, shape: { circle: 0.05 }, density: 800, position: [0.5, 0.5], velocity: [0.5, 0.2], angular_velocity: 3 }
+)";
+  Simulation<2> sim(load_scene_text(text, "momentum.yaml"));
+  const auto& body = sim.bodies()->bodies()[0];
+  auto water = [&] {
+    Vec<2> m = Vec<2>::Zero();
+    const auto& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (p.kind[i] == ParticleKind::water) m += p.mass * p.velocity[i];
+    return m;
+  };
+  const Vec<2> p0 = body.mass * body.state.velocity.head<2>();
+  sim.run(nullptr);
+  const Vec<2> pb = body.mass * body.state.velocity.head<2>(), pw = water();
+  INFO("body " << p0.transpose() << " -> " << pb.transpose() << ", water 0 -> " << pw.transpose() << "; lost "
+               << (pw + pb - p0).norm() / p0.norm() * 100 << " % of the body's");
+  CHECK((p0 - pb).norm() > 0.3 * p0.norm());
+  CHECK((pw + pb - p0).norm() < 0.02 * p0.norm());
+}
