@@ -373,10 +373,16 @@ void Simulation<Dim>::check_health() const {
     us += fmt::format("{}{:.4g}", d ? ", " : "", u[d]);
   }
   const bool finite = x.allFinite() && u.allFinite() && std::isfinite(particles_.pressure[bad]);
+  // a body's or solid's particle names its body: a body thrown out of the tank says which one
+  const ParticleKind kind = particles_.kind[bad];
+  const std::string what =
+      kind == ParticleKind::water ? "water particle"
+      : kind == ParticleKind::wall ? "wall particle"
+      : fmt::format("particle of body '{}'", bodies_ ? bodies_->bodies()[particles_.body[bad]].input.name : "?");
   throw std::runtime_error(fmt::format(
-      "unstable at step {}, t = {:.6g} s: water particle {} {} (x = [{}] m, u = [{}] m/s, P = {:.4g} Pa); "
+      "unstable at step {}, t = {:.6g} s: {} {} {} (x = [{}] m, u = [{}] m/s, P = {:.4g} Pa); "
       "try a smaller time.cfl or time.max_dt",
-      steps_, time_, particles_.id[bad], finite ? "left the domain" : "has a non-finite state", xs, us,
+      steps_, time_, what, particles_.id[bad], finite ? "left the domain" : "has a non-finite state", xs, us,
       particles_.pressure[bad]));
 }
 

@@ -281,3 +281,20 @@ bodies:
   CHECK((p0 - pb).norm() > 0.3 * p0.norm());
   CHECK((pw + pb - p0).norm() < 0.02 * p0.norm());
 }
+
+// A run that goes unstable says where and why; a body's particle names its body.
+TEST_CASE("a passive solid thrown out of the tank stops the run naming the body", "[passive_solid]") {
+  const char* text = R"(name: shot
+dimension: 2
+fluid: { model: isph, spacing: 0.01 }
+time: { end: 1.0 }
+tank: { size: [0.6, 0.5] }
+coupling: koshizuka-oka
+water:
+  - box: { min: [0, 0], max: [0.6, 0.2] }
+bodies:
+  - { name: shot, shape: { circle: 0.03 }, density: 500, position: [0.3, 0.4], velocity: [0, 100] }
+)";
+  Simulation<2> sim(load_scene_text(text, "shot.yaml"));
+  CHECK_THROWS_WITH(sim.run(nullptr), Catch::Contains("particle of body 'shot'") && Catch::Contains("left the domain"));
+}
