@@ -16,6 +16,7 @@
 #include <set>
 #include <sstream>
 
+#include "cubic_spline.hpp"
 #include "triangle_mesh.hpp"
 
 namespace flotsam {
@@ -230,6 +231,113 @@ std::vector<std::string> choices(Map& m, const std::string& key, const std::vect
   return out;
 }
 
+// A motion table (CSV): lines starting with '#' and a header line of names are skipped; then rows of
+// `columns` numbers, time strictly increasing. Errors name the file and line.
+std::vector<std::vector<double>> read_motion_table(const std::string& path, std::size_t columns,
+                                                   const std::string& names) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(fmt::format("cannot open the motion table {}", path));
+  std::vector<std::vector<double>> rows;
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::vector<double> row;
+    std::stringstream ss(line);
+    std::string cell;
+    bool numeric = true;
+    while (std::getline(ss, cell, ',')) {
+      try {
+        std::size_t used = 0;
+        row.push_back(std::stod(cell, &used));
+        if (cell.find_first_not_of(" \t\r", used) != std::string::npos) numeric = false;
+      } catch (const std::exception&) {
+        numeric = false;
+      }
+    }
+    if (!numeric && rows.empty()) continue;  // the header
+    if (!numeric || row.size() != columns)
+      throw std::runtime_error(fmt::format("{}:{}: expected {} numbers ({}), got '{}'", path, number, columns, names, line));
+    for (double v : row)
+      if (!std::isfinite(v)) throw std::runtime_error(fmt::format("{}:{}: a value is not finite", path, number));
+    if (!rows.empty() && row[0] <= rows.back()[0])
+      throw std::runtime_error(fmt::format("{}:{}: time {} s does not increase (the row before: {} s)", path, number,
+                                           row[0], rows.back()[0]));
+    rows.push_back(std::move(row));
+  }
+  if (rows.size() < 2) throw std::runtime_error(fmt::format("{}: the motion table needs at least two rows", path));
+  return rows;
+}
+
+// tank.motion: what moves the tank, checked against the run's time span.
+void read_tank_motion(const Context& c, Map& tank, Scene& s) {
+  auto& mo = s.tank.motion;
+  if (!tank.has("motion")) {
+    tank["motion"];
+    return;
+  }
+  const int dim = s.dimension;
+  Map m(c, tank["motion"], "tank.motion");
+  mo.kind = choice(m, "kind", {"harmonic_translation", "harmonic_rotation", "table"}, "");
+  auto rotation_keys = [&] {
+    mo.pivot = vector(m, "pivot", dim, "the point the tank turns about (m)");
+    if (dim == 3) {
+      mo.axis = vector(m, "axis", 3, "the axis the tank turns about", {0, 0, 1});
+      const double n = std::sqrt(mo.axis[0] * mo.axis[0] + mo.axis[1] * mo.axis[1] + mo.axis[2] * mo.axis[2]);
+      if (n < 1e-12) fail(c, m.node()["axis"], "tank.motion.axis", "the axis is zero");
+      for (double& v : mo.axis) v /= n;
+    } else {
+      m["axis"];  // 2D turns about z; a given axis is reported by finish() as unknown
+    }
+  };
+  if (mo.kind == "harmonic_translation") {
+    mo.direction = vector(m, "direction", dim, "the direction of the motion");
+    double n = 0;
+    for (double v : mo.direction) n += v * v;
+    if (n < 1e-24) fail(c, m.node()["direction"], "tank.motion.direction", "the direction is zero");
+    for (double& v : mo.direction) v /= std::sqrt(n);
+    mo.amplitude = number(m, "amplitude", "the amplitude (m)", positive);
+    mo.angular_frequency = number(m, "angular_frequency", "the angular frequency (rad/s)", positive);
+  } else if (mo.kind == "harmonic_rotation") {
+    rotation_keys();
+    mo.amplitude = number(m, "amplitude", "the amplitude of the angle (rad)", positive);
+    mo.angular_frequency = number(m, "angular_frequency", "the angular frequency (rad/s)", positive);
+  } else {
+    mo.quantity = choice(m, "quantity", {"translation", "rotation"}, "");
+    if (mo.quantity == "rotation") rotation_keys();
+    if (!m.has("file")) m.missing("file", "the CSV table, relative to the scene file");
+    mo.file = text(m, "file", "");
+    std::filesystem::path where(mo.file);
+    if (where.is_relative()) where = std::filesystem::path(c.file).parent_path() / where;
+    mo.file_path = where.lexically_normal().string();
+    const bool rot = mo.quantity == "rotation";
+    const std::string names = rot ? "time (s), angle (rad)" : dim == 2 ? "time (s), x, y (m)" : "time (s), x, y, z (m)";
+    try {
+      mo.rows = read_motion_table(mo.file_path, rot ? 2 : 1 + dim, names);
+    } catch (const std::runtime_error& e) {
+      fail(c, m.node()["file"], "tank.motion.file", e.what());
+    }
+    if (mo.rows.front()[0] > 0 || mo.rows.back()[0] < s.time.end)
+      fail(c, m.node()["file"], "tank.motion.file",
+           fmt::format("the table spans {} to {} s; it must cover the run, 0 to time.end = {} s", mo.rows.front()[0],
+                       mo.rows.back()[0], s.time.end));
+    // the scene's geometry is the tank at rest: the motion starts there
+    std::vector<double> t;
+    for (const auto& r : mo.rows) t.push_back(r[0]);
+    for (std::size_t k = 1; k < mo.rows.front().size(); ++k) {
+      std::vector<double> y;
+      for (const auto& r : mo.rows) y.push_back(r[k]);
+      double v, slope, curvature;
+      CubicSpline(t, y).evaluate(0.0, v, slope, curvature);
+      if (std::abs(v) > 1e-9)
+        fail(c, m.node()["file"], "tank.motion.file",
+             fmt::format("the table's {} at t = 0 is {}, not 0: the scene's geometry is the tank at rest, where its "
+                         "motion starts", rot ? "angle" : fmt::format("displacement {}", "xyz"[k - 1]), v));
+    }
+  }
+  m.finish();
+}
+
 // The `name` of a list entry that names an HDF5 group (`/probes/<name>`, `/bodies/<name>`): present,
 // made of letters, digits, '_' and '-', and unique among the entries read so far.
 template <class Entries>
@@ -387,6 +495,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
   std::vector<std::string> default_walls(wall_names(dim).begin(), wall_names(dim).end() - 1);  // open top
   s.tank.walls = choices(tank, "walls", wall_names(dim), default_walls);
   s.tank.wall_layers = integer(tank, "wall_layers", "the number of wall particle layers", 1, 10, 0);
+  read_tank_motion(c, tank, s);
   tank.finish();
   const double smallest = *std::min_element(s.tank.size.begin(), s.tank.size.end());
   if (s.fluid.spacing * 2 > smallest)
@@ -614,6 +723,18 @@ Scene parse(const YAML::Node& root, const Context& c) {
     top["damping_zones"];
   }
 
+  // what a moving tank cannot carry yet
+  if (s.tank.motion.kind != "none") {
+    const YAML::Node motion = top.node()["tank"]["motion"];
+    for (const auto& b : s.bodies)
+      if (b.coupling != "koshizuka-oka")
+        fail(c, motion, "tank.motion",
+             fmt::format("body '{}' is coupled through Bullet ({}), whose tank walls stand still: in a moving tank "
+                         "use coupling: koshizuka-oka", b.name, b.coupling));
+    if (!s.damping_zones.empty())
+      fail(c, motion, "tank.motion", "damping zones stand still in space; a moving tank cannot have them yet");
+  }
+
   // output
   static const std::vector<std::string> fields{"position", "velocity", "pressure", "density", "kind"};
   if (top.has("output")) {
@@ -713,6 +834,31 @@ std::string to_yaml(const Scene& s) {
   vec(s.tank.size);
   e << YAML::Key << "walls" << YAML::Value << YAML::Flow << s.tank.walls;
   if (s.tank.wall_layers > 0) e << YAML::Key << "wall_layers" << YAML::Value << s.tank.wall_layers;
+  if (const auto& mo = s.tank.motion; mo.kind != "none") {
+    e << YAML::Key << "motion" << YAML::Value << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << mo.kind;
+    const bool rotation = mo.kind == "harmonic_rotation" || mo.quantity == "rotation";
+    if (mo.kind == "table") {
+      e << YAML::Key << "quantity" << YAML::Value << mo.quantity;
+      e << YAML::Key << "file" << YAML::Value << mo.file_path;  // where it was read: the YAML reads back anywhere
+    }
+    if (mo.kind == "harmonic_translation") {
+      e << YAML::Key << "direction" << YAML::Value;
+      vec(mo.direction);
+    }
+    if (rotation) {
+      e << YAML::Key << "pivot" << YAML::Value;
+      vec(mo.pivot);
+      if (s.dimension == 3) {
+        e << YAML::Key << "axis" << YAML::Value;
+        vec(mo.axis);
+      }
+    }
+    if (mo.kind != "table") {
+      e << YAML::Key << "amplitude" << YAML::Value << mo.amplitude;
+      e << YAML::Key << "angular_frequency" << YAML::Value << mo.angular_frequency;
+    }
+    e << YAML::EndMap;
+  }
   e << YAML::EndMap;
   e << YAML::Key << "water" << YAML::Value << YAML::BeginSeq;
   for (const auto& b : s.water) {

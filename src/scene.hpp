@@ -94,10 +94,24 @@ struct Scene {
     double max_dt = 1e-3;
   } time;
 
+  // Prescribed motion of the tank's walls (fluid/tank_motion.hpp); the scene's geometry is the tank at
+  // rest, where the motion starts from at t = 0.
+  struct TankMotion {
+    std::string kind = "none";  // none | harmonic_translation | harmonic_rotation | table
+    std::vector<double> direction;           // harmonic_translation: dim components, made unit
+    double amplitude = 0;                    // m (translation) or rad (rotation)
+    double angular_frequency = 0;            // rad/s
+    std::vector<double> pivot;               // rotation: the point the tank turns about (m), dim components
+    std::vector<double> axis{0, 0, 1};       // rotation: the axis (3D; 2D: z), made unit
+    std::string quantity;                    // table: translation | rotation
+    std::string file, file_path;             // table: as the scene gave it, and where it was read
+    std::vector<std::vector<double>> rows;   // table: time (s), then dim displacements (m) or the angle (rad)
+  };
   struct Tank {
     std::vector<double> origin, size;
     std::vector<std::string> walls;
     int wall_layers = 0;  // 0: enough to fill the kernel support
+    TankMotion motion;
   } tank;
 
   std::vector<WaterBox> water;

@@ -61,6 +61,32 @@ Simulation<Dim>::Simulation(const Scene& scene)
                                                  tank.size, walls);
     bodies_->add_particles(particles_, kernel_.support());
   }
+  if (const auto& mo = scene.tank.motion; mo.kind != "none") {
+    const Vec<Dim> pivot = mo.pivot.empty() ? Vec<Dim>::Zero() : to_vec<Dim>(mo.pivot);
+    const Eigen::Vector3d axis(mo.axis[0], mo.axis[1], mo.axis[2]);
+    if (mo.kind == "harmonic_translation") {
+      tank_motion_ = TankMotion<Dim>::harmonic_translation(to_vec<Dim>(mo.direction), mo.amplitude, mo.angular_frequency);
+    } else if (mo.kind == "harmonic_rotation") {
+      tank_motion_ = TankMotion<Dim>::harmonic_rotation(pivot, axis, mo.amplitude, mo.angular_frequency);
+    } else {
+      std::vector<double> t;
+      for (const auto& r : mo.rows) t.push_back(r[0]);
+      std::vector<CubicSpline> splines;
+      for (std::size_t k = 1; k < mo.rows.front().size(); ++k) {
+        std::vector<double> y;
+        for (const auto& r : mo.rows) y.push_back(r[k]);
+        splines.emplace_back(t, y);
+      }
+      tank_motion_ = TankMotion<Dim>::table(std::move(splines), mo.quantity == "rotation", pivot, axis);
+    }
+    // the walls' rest positions and normals, which the motion moves
+    for (std::size_t i = 0; i < particles_.size(); ++i)
+      if (particles_.kind[i] == ParticleKind::wall) {
+        particles_.local[i] = particles_.position[i];
+        particles_.local_normal[i] = particles_.normal[i];
+      }
+    tank_motion_.place_walls(particles_, 0.0, 0.0);
+  }
   // Mass from the lattice sum, so that the resting lattice has summation density rho0 exactly.
   particles_.mass = rho0 / lattice_kernel_sum(kernel_, dx);
   particles_.volume = particles_.mass / rho0;
@@ -156,6 +182,8 @@ void Simulation<Dim>::assemble_isph_stages() {
     const double stable = f.stable_time_step(), left = scene_.time.end - time_;
     dt_ = left <= stable * (1 + 1e-6) ? left : left < 2 * stable ? 0.5 * left : stable;
   });
+  // the projection solves for the end of the step: the walls' velocity and acceleration then
+  add_tank_stage("tank_motion", 0.0, 1.0);
   add("predictor", f.parameters().smagorinsky > 0 ? "u* = u + dt (div((nu + nu_t) grad u) + g)" : "u* = u + dt (nu lap u + g)",
       [this, &f] { f.predictor(dt_); });
   const std::string solve_what = scene_.fluid.pressure_poisson.solver == "cholmod"
@@ -212,6 +240,7 @@ void Simulation<Dim>::assemble_isph_stages() {
       ++steps_;
     });
   }
+  add_tank_stage("tank_move", 0.0, 0.0);  // the clock has advanced: the walls to where they are now
   add_damping_stage();
   if (bodies_) add_body_stages(f, "the water's force on the body particles, summed per body into force and torque");
   add_common_stages();
@@ -228,14 +257,17 @@ void Simulation<Dim>::assemble_wcsph_stages() {
   const std::string extras =
       std::string(scene_.fluid.wcsph.artificial_viscosity > 0 ? " + artificial viscosity" : "") +
       (scene_.fluid.wcsph.density_diffusion != "none" ? " + " + scene_.fluid.wcsph.density_diffusion + " density diffusion" : "");
+  add_tank_stage("tank_motion", 0.0, 0.0);
   add_stage("half_step", "wall pressure (Adami); continuity, Tait EOS, momentum with Cleary viscosity" + extras +
                              "; x, u, rho to n+1/2",
             [this, &f] { f.half_step(dt_); });
+  add_tank_stage("tank_half_step", 0.5, 0.5);  // the full step's rates are taken at n+1/2
   add_stage("full_step", "the same rates at n+1/2; symplectic update to n+1; clock advanced", [this, &f] {
     f.full_step(dt_);
     time_ += dt_;
     ++steps_;
   });
+  add_tank_stage("tank_move", 0.0, 0.0);
   // Explicit: the water's force at n+1/2, which its own update used, handed to Bullet once.
   add_damping_stage();
   if (bodies_) add_body_stages(f, "the water's force on the body particles at n+1/2, summed per body");
@@ -257,6 +289,22 @@ void Simulation<Dim>::add_body_stages(const Fluid& f, const std::string& wrench_
             [this] {
               bodies_->step(dt_);
               bodies_->place_particles(particles_);
+            });
+}
+
+template <int Dim>
+void Simulation<Dim>::add_tank_stage(std::string name, double position_offset, double rate_offset) {
+  if (!tank_motion_.moves()) return;
+  const auto& mo = scene_.tank.motion;
+  const std::string motion = mo.kind == "table" ? fmt::format("{} from {}", mo.quantity, mo.file)
+                                                : fmt::format("{}, amplitude {}, {} rad/s", mo.kind, mo.amplitude,
+                                                              mo.angular_frequency);
+  const auto when = [](double offset) { return offset == 0 ? std::string("t") : offset == 1 ? std::string("t + dt") : fmt::format("t + {} dt", offset); };
+  add_stage(std::move(name),
+            fmt::format("tank walls ({}): position at {}, velocity and acceleration at {}", motion, when(position_offset),
+                        when(rate_offset)),
+            [this, position_offset, rate_offset] {
+              tank_motion_.place_walls(particles_, time_ + position_offset * dt_, time_ + rate_offset * dt_);
             });
 }
 
@@ -343,13 +391,18 @@ void Simulation<Dim>::record_bodies() {
 
 template <int Dim>
 void Simulation<Dim>::sample_probes() {
-  for (std::size_t q = 0; q < probe_points_.size(); ++q)
+  // Probes are the tank's instruments: in a moving tank they move and turn with it.
+  const auto frame = tank_motion_.frame(time_);
+  const Vec<Dim> up = frame.R * up_;
+  for (std::size_t q = 0; q < probe_points_.size(); ++q) {
+    const Vec<Dim> x = frame.to_world(probe_points_[q]);
     probe_values_[q] = scene_.probes[q].kind == "water_level"
-                           ? probe_water_level(particles_, kernel_, probe_points_[q], up_, probe_scratch_)
+                           ? probe_water_level(particles_, kernel_, x, up, probe_scratch_)
                        : scene_.probes[q].to.empty()
-                           ? probe_pressure(particles_, kernel_, probe_points_[q])
-                           : probe_pressure_over(particles_, kernel_, probe_points_[q], to_vec<Dim>(scene_.probes[q].to),
+                           ? probe_pressure(particles_, kernel_, x)
+                           : probe_pressure_over(particles_, kernel_, x, frame.to_world(to_vec<Dim>(scene_.probes[q].to)),
                                                  scene_.fluid.spacing);
+  }
   if (output_) output_->record_probes(time_, probe_values_);
 }
 
@@ -357,9 +410,12 @@ template <int Dim>
 void Simulation<Dim>::check_health() const {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles_.size());
   std::ptrdiff_t bad = n;
+  // the domain is the tank's: in a moving tank, where the particle is in the tank's rest frame
+  const bool moving = tank_motion_.moves();
+  const auto frame = tank_motion_.frame(time_);
 #pragma omp parallel for schedule(static) reduction(min : bad)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const auto& x = particles_.position[i];
+    const Vec<Dim> x = moving ? frame.to_rest(particles_.position[i]) : particles_.position[i];
     const bool ok = x.allFinite() && particles_.velocity[i].allFinite() && std::isfinite(particles_.pressure[i]) &&
                     (x.array() >= domain_lo_.array()).all() && (x.array() <= domain_hi_.array()).all();
     if (!ok) bad = std::min(bad, i);

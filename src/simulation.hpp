@@ -13,6 +13,7 @@
 #include "particles.hpp"
 #include "scene.hpp"
 #include "stage.hpp"
+#include "tank_motion.hpp"
 
 namespace flotsam {
 
@@ -63,6 +64,7 @@ class Simulation {
   void assemble_isph_stages();
   void assemble_wcsph_stages();
   void add_damping_stage();  // the scene's wave-absorbing zones, if any
+  void add_tank_stage(std::string name, double position_offset, double rate_offset);  // moving walls, if any
   void add_common_stages();  // health check, probes, statistics and output
   template <class Fluid>
   void add_body_stages(const Fluid& f, const std::string& wrench_what);  // wrench, Bullet, placement
@@ -78,6 +80,7 @@ class Simulation {
   std::unique_ptr<Wcsph<Dim>> wcsph_;
   std::unique_ptr<RigidBodies<Dim>> bodies_;
   std::vector<DampingZone<Dim>> damping_zones_;
+  TankMotion<Dim> tank_motion_;  // the tank's prescribed motion, if any
   std::vector<Vec<Dim>> probe_points_;
   std::vector<double> probe_values_;
   std::vector<std::uint32_t> probe_scratch_;

@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages flotsam needs, only those that are missing (run as root).
 set -eu
 PACKAGES="cmake g++ make libeigen3-dev libsuitesparse-dev libhdf5-dev catch2 libyaml-cpp-dev
-libcli11-dev libfmt-dev libbullet-dev python3-h5py python3-matplotlib python3-numpy"
+libcli11-dev libfmt-dev libbullet-dev python3-h5py python3-matplotlib python3-numpy python3-yaml"
 missing=""
 for p in $PACKAGES; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
