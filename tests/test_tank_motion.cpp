@@ -220,6 +220,15 @@ double linear_sway_elevation(double xi, double t, double L, double h, double A, 
   }
   return eta;
 }
+
+// The 0.6 m tank with water 0.3 m deep and a water-level probe 0.05 m from each wall, moved by `motion`.
+std::string sloshing_tank(double end, const std::string& motion) {
+  return "name: slosh\ndimension: 2\nfluid: { model: isph, spacing: 0.01 }\ntime: { end: " + std::to_string(end) +
+         " }\ntank: { size: [0.6, 0.5], motion: " + motion +
+         " }\nwater:\n  - box: { min: [0, 0], max: [0.6, 0.3] }\nprobes:\n"
+         "  - { name: left, kind: water_level, position: [0.05, 0] }\n"
+         "  - { name: right, kind: water_level, position: [0.55, 0] }\n";
+}
 }  // namespace
 
 // Forced sway far from resonance: a 0.6 m tank with water 0.3 m deep (first mode 6.86 rad/s) swayed at
@@ -229,17 +238,8 @@ double linear_sway_elevation(double xi, double t, double L, double h, double A, 
 // Measured (dx = 0.01 m, 2 threads): largest elevation +5.1 % (left) and -2.3 % (right) of theory's
 // 11.3 mm; RMS difference 5.4 % and 13.1 %. At dx = 0.005 m: +9.9 % and +9.0 %, RMS 6.7 % and 4.3 %.
 TEST_CASE("forced sway far from resonance: the wall waves of linear theory, ISPH", "[tank_motion][validation]") {
-  const char* text = R"(name: sway
-dimension: 2
-fluid: { model: isph, spacing: 0.01 }
-time: { end: 2.5 }
-tank: { size: [0.6, 0.5], motion: { kind: harmonic_translation, direction: [1, 0], amplitude: 0.01, angular_frequency: 3.43 } }
-water:
-  - box: { min: [0, 0], max: [0.6, 0.3] }
-probes:
-  - { name: left, kind: water_level, position: [0.05, 0] }
-  - { name: right, kind: water_level, position: [0.55, 0] }
-)";
+  const std::string text = sloshing_tank(
+      2.5, "{ kind: harmonic_translation, direction: [1, 0], amplitude: 0.01, angular_frequency: 3.43 }");
   Simulation<2> sim(load_scene_text(text, "sway.yaml"));
   const double xi[2] = {0.05, 0.55};
   double largest[2] = {0, 0}, largest_theory[2] = {0, 0}, square[2] = {0, 0};
@@ -280,17 +280,7 @@ TEST_CASE("the first sloshing mode of a free-oscillating tank has the period of 
     rows << t << "," << (t < T ? 0.005 * (1 - std::cos(2 * pi * t / T)) : 0.0) << ",0\n";
   }
   const std::string path = write_table("pulse.csv", rows.str());
-  const std::string text = R"(name: free
-dimension: 2
-fluid: { model: isph, spacing: 0.01 }
-time: { end: )" + std::to_string(end) + R"( }
-tank: { size: [0.6, 0.5], motion: { kind: table, quantity: translation, file: )" + path + R"( } }
-water:
-  - box: { min: [0, 0], max: [0.6, 0.3] }
-probes:
-  - { name: left, kind: water_level, position: [0.05, 0] }
-  - { name: right, kind: water_level, position: [0.55, 0] }
-)";
+  const std::string text = sloshing_tank(end, "{ kind: table, quantity: translation, file: " + path + " }");
   Simulation<2> sim(load_scene_text(text, "free.yaml"));
   std::vector<double> crossings;
   double last = 0, last_t = 0, largest = 0;
