@@ -26,17 +26,28 @@ BulletWorld::~BulletWorld() {
   for (auto& b : statics_) world_->removeRigidBody(b.get());
 }
 
-void BulletWorld::add_static_box(const Vec3& centre, const Vec3& half, double friction, double restitution) {
+int BulletWorld::add_static_box(const Vec3& centre, const Vec3& half, double friction, double restitution,
+                                bool kinematic) {
   auto shape = std::make_unique<btBoxShape>(bt(half));
   auto motion = std::make_unique<btDefaultMotionState>(btTransform(btQuaternion::getIdentity(), bt(centre)));
   btRigidBody::btRigidBodyConstructionInfo info(0.0, motion.get(), shape.get(), btVector3(0, 0, 0));
   info.m_friction = friction;
   info.m_restitution = restitution;
   auto body = std::make_unique<btRigidBody>(info);
+  if (kinematic) {
+    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    body->setActivationState(DISABLE_DEACTIVATION);
+  }
   world_->addRigidBody(body.get());
   shapes_.push_back(std::move(shape));
   motions_.push_back(std::move(motion));
   statics_.push_back(std::move(body));
+  return static_cast<int>(statics_.size()) - 1;
+}
+
+void BulletWorld::set_wall_pose(int wall, const Vec3& centre, const Quaternion& q) {
+  // a kinematic body is moved through its motion state, which Bullet reads at the step
+  statics_[wall]->getMotionState()->setWorldTransform(btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()), bt(centre)));
 }
 
 Vec3 BulletWorld::local_inertia(const btCollisionShape& shape, double mass) {

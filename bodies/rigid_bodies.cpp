@@ -67,7 +67,8 @@ Vec3 point_acceleration(const RigidBody<Dim>& b, const Vec3& r) {
 
 template <int Dim>
 RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const Vec<Dim>& gravity, double depth,
-                              double dx, const Vec<Dim>& origin, const Vec<Dim>& size, const std::vector<bool>& walls)
+                              double dx, const Vec<Dim>& origin, const Vec<Dim>& size, const std::vector<bool>& walls,
+                              bool moving_tank)
     : gravity_(to3<Dim>(gravity)), depth_(depth), dx_(dx) {
   const bool bullet = std::any_of(inputs.begin(), inputs.end(), [](const auto& in) { return in.coupling != "koshizuka-oka"; });
   if (bullet) world_ = std::make_unique<BulletWorld>(gravity_, Dim == 2);
@@ -87,7 +88,7 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
       centre[d] = side == 0 ? origin[d] - 0.5 * thick : origin[d] + size[d] + 0.5 * thick;
       // A contact's friction and restitution are the products of both sides' (Bullet's rule): the walls
       // carry 1 and 1, so that a body's own values apply against them.
-      world_->add_static_box(centre, half, 1.0, 1.0);
+      tank_walls_.emplace_back(world_->add_static_box(centre, half, 1.0, 1.0, moving_tank), centre);
     }
   for (const auto& in : inputs) {
     RigidBody<Dim> b;
@@ -250,6 +251,16 @@ void RigidBodies<Dim>::place_particles(Particles<Dim>& p) const {
     p.velocity[i] = from3<Dim>(s.velocity + s.angular_velocity.cross(r));
     p.acceleration[i] = from3<Dim>(point_acceleration(bodies_[b], r));
   }
+}
+
+template <int Dim>
+void RigidBodies<Dim>::move_tank(const Vec<Dim>& c, const Vec<Dim>& d, const Eigen::Matrix<double, Dim, Dim>& R) {
+  if (!world_) return;
+  Eigen::Matrix3d R3 = Eigen::Matrix3d::Identity();
+  R3.topLeftCorner<Dim, Dim>() = R;
+  const Vec3 c3 = to3<Dim>(c), d3 = to3<Dim>(d);
+  const Quaternion q(R3);
+  for (const auto& [wall, rest] : tank_walls_) world_->set_wall_pose(wall, c3 + d3 + R3 * (rest - c3), q);
 }
 
 template <int Dim>

@@ -59,8 +59,10 @@ template <int Dim>
 class RigidBodies {
  public:
   // tank: inner lower corner and size (Dim components); walls[2 d], walls[2 d + 1] the low/high wall of axis d.
+  // moving_tank: the tank's walls are kinematic in Bullet, moved by move_tank.
   RigidBodies(const std::vector<RigidBodyInput>& inputs, const Vec<Dim>& gravity, double depth, double dx,
-              const Vec<Dim>& tank_origin, const Vec<Dim>& tank_size, const std::vector<bool>& walls);
+              const Vec<Dim>& tank_origin, const Vec<Dim>& tank_size, const std::vector<bool>& walls,
+              bool moving_tank = false);
 
   // Adds the body particles (support-deep below each surface) and removes the water they displace.
   void add_particles(Particles<Dim>& p, double support);
@@ -76,6 +78,8 @@ class RigidBodies {
   void move_passive_solids(Particles<Dim>& p, double dt);
 
   bool has_bullet() const { return world_ != nullptr; }  // some body is coupled through Bullet
+  // A moving tank's pose at the end of the coming Bullet step: x = c + d + R (X - c).
+  void move_tank(const Vec<Dim>& c, const Vec<Dim>& d, const Eigen::Matrix<double, Dim, Dim>& R);
   bool any_passive() const;
 
   // Strong coupling, one sub-iteration: the accelerations that the last wrench (with the last step's
@@ -96,6 +100,7 @@ class RigidBodies {
   double depth_, dx_;
   std::vector<Vec3> partial_force_, partial_torque_;  // per thread x body, reduced in thread order
   std::vector<SolidMoments> partial_moments_;        // the same, for the passive solids
+  std::vector<std::pair<int, Vec3>> tank_walls_;     // Bullet's index and rest centre of each tank wall
   std::vector<double> residual_, last_residual_;  // Aitken: stacked (a, alpha * gyration) per body
   double omega_ = 0.5;  // Aitken's relaxation, carried from step to step
   int iteration_ = 0;

@@ -726,11 +726,6 @@ Scene parse(const YAML::Node& root, const Context& c) {
   // what a moving tank cannot carry yet
   if (s.tank.motion.kind != "none") {
     const YAML::Node motion = top.node()["tank"]["motion"];
-    for (const auto& b : s.bodies)
-      if (b.coupling != "koshizuka-oka")
-        fail(c, motion, "tank.motion",
-             fmt::format("body '{}' is coupled through Bullet ({}), whose tank walls stand still: in a moving tank "
-                         "use coupling: koshizuka-oka", b.name, b.coupling));
     if (!s.damping_zones.empty())
       fail(c, motion, "tank.motion", "damping zones stand still in space; a moving tank cannot have them yet");
   }

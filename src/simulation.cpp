@@ -58,7 +58,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
     std::vector<bool> walls(2 * Dim);
     for (int w = 0; w < 2 * Dim; ++w) walls[w] = tank.wall[w];
     bodies_ = std::make_unique<RigidBodies<Dim>>(inputs, to_vec<Dim>(scene.gravity), scene.depth, dx, tank.origin,
-                                                 tank.size, walls);
+                                                 tank.size, walls, scene.tank.motion.kind != "none");
     bodies_->add_particles(particles_, kernel_.support());
   }
   if (const auto& mo = scene.tank.motion; mo.kind != "none") {
@@ -285,8 +285,15 @@ void Simulation<Dim>::add_body_stages(const Fluid& f, const std::string& wrench_
   if (!bodies_->has_bullet()) return;
   add_stage("body_wrench", wrench_what,
             [this, &f] { bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body()); });
-  add_stage("bullet_step", "Bullet: wrench, gravity and contacts over dt; body particles placed from the bodies",
+  add_stage("bullet_step",
+            tank_motion_.moves() ? "Bullet: wrench, gravity and contacts over dt, the tank's walls moved with it (kinematic); "
+                                   "body particles placed from the bodies"
+                                 : "Bullet: wrench, gravity and contacts over dt; body particles placed from the bodies",
             [this] {
+              if (tank_motion_.moves()) {  // the clock has advanced: the tank's pose at the end of the step
+                const auto f = tank_motion_.frame(time_);
+                bodies_->move_tank(f.c, f.d, f.R);
+              }
               bodies_->step(dt_);
               bodies_->place_particles(particles_);
             });

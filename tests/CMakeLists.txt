@@ -46,3 +46,8 @@ if(DEBIAN_PYTHON)
   set_tests_properties(compare_coupling_tool PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
     PASS_REGULAR_EXPRESSION "\\| heavy \\| koshizuka-oka \\| \\[0\\.9[0-9]+, 0\\.5[0-9]+\\]")
 endif()
+
+# tools/angle_decay.py (peaks, damping ratio per cycle, settling time) on a damped oscillator it knows.
+if(DEBIAN_PYTHON)
+  add_test(NAME angle_decay_tool_self_test COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/angle_decay.py --self-test)
+endif()

@@ -170,11 +170,9 @@ TEST_CASE("tank motion keys are validated with file, line and key", "[tank_motio
              Catch::Contains("the table's angle at t = 0 is 0.28, not 0"));
   CHECK_THAT(error_of(with_motion("{ kind: table, quantity: rotation, pivot: [0, 0], file: nowhere.csv }")),
              Catch::Contains("cannot open the motion table"));
-  // what a moving tank cannot carry yet
+  // bodies of either coupling ride in a moving tank; damping zones cannot yet
   const std::string sway = "{ kind: harmonic_translation, direction: [1, 0], amplitude: 0.01, angular_frequency: 1 }";
-  CHECK_THAT(error_of(with_motion(sway) + "bodies:\n  - { name: b, shape: { circle: 0.03 }, density: 500, position: [0.15, 0.1] }\n"),
-             Catch::Contains("tank.motion: body 'b' is coupled through Bullet (bullet)") &&
-                 Catch::Contains("use coupling: koshizuka-oka"));
+  CHECK(error_of(with_motion(sway) + "bodies:\n  - { name: b, shape: { circle: 0.03 }, density: 500, position: [0.15, 0.1] }\n") == "");
   CHECK(error_of(with_motion(sway) + "bodies:\n  - { name: b, shape: { circle: 0.03 }, density: 500, position: [0.15, 0.1], "
                                      "coupling: koshizuka-oka }\n") == "");
   CHECK_THAT(error_of(with_motion(sway) + "damping_zones:\n  - { start: [0.1, 0], end: [0, 0], rate: 10 }\n"),
@@ -299,4 +297,34 @@ TEST_CASE("the first sloshing mode of a free-oscillating tank has the period of 
                         << " s; largest left - right difference " << largest << " m");
   CHECK(period == Approx(T).epsilon(0.03));
   CHECK(largest > 0.005);  // it does slosh: the pulse is no small push
+}
+
+// A heavy box on the floor of a swayed tank rides with it: Bullet's tank walls are kinematic and move with
+// the tank, so friction (0.5) carries the box; the floor's largest acceleration, A w^2 = 0.29 m/s^2, is far
+// below mu g. Measured: it strays 0.45 mm from its place on the floor; with the Bullet walls left standing
+// (the move_tank call taken out) it stayed behind by 20.0 mm, the whole amplitude.
+TEST_CASE("a heavy body on the floor of a swayed tank rides with it (Bullet's walls move)", "[tank_motion][bodies]") {
+  const char* text = R"(name: ride
+dimension: 2
+fluid: { model: isph, spacing: 0.01 }
+time: { end: 1.0 }
+tank: { size: [0.6, 0.3], motion: { kind: harmonic_translation, direction: [1, 0], amplitude: 0.02, angular_frequency: 3.8 } }
+water:
+  - box: { min: [0, 0], max: [0.6, 0.1] }
+bodies:
+  - { name: brick, shape: { rectangle: [0.1, 0.04] }, density: 3000, position: [0.3, 0.02] }
+)";
+  Simulation<2> sim(load_scene_text(text, "ride.yaml"));
+  REQUIRE(sim.bodies()->has_bullet());
+  const auto& brick = sim.bodies()->bodies()[0];
+  double behind = 0, lowest = 1;
+  while (sim.time() < 1.0 - 1e-12) {
+    sim.step();
+    const double tank_x = 0.02 * std::sin(3.8 * sim.time());
+    behind = std::max(behind, std::abs(brick.state.position.x() - (0.3 + tank_x)));
+    lowest = std::min(lowest, brick.state.position.y());
+  }
+  INFO("the brick strays at most " << behind << " m from its place on the moving floor; lowest centre " << lowest << " m");
+  CHECK(behind < 0.004);
+  CHECK(lowest > 0.02 - 0.002);  // on the floor, not through it
 }

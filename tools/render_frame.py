@@ -35,7 +35,7 @@ def render(f, name, color, out):
     if isinstance(model, bytes):
         model = model.decode()
     v = 2 if dim == 3 else 1
-    water, wall, body = kind == 0, kind == 1, kind == 2
+    water, wall, body = kind == 0, kind == 1, (kind == 2) | (kind == 3)  # 3: a passive solid's particles
     lo, hi = x.min(axis=0), x.max(axis=0)
     w_in, h_in = hi[0] - lo[0], hi[v] - lo[v]
     fig_w = 8.0
