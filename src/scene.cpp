@@ -286,8 +286,8 @@ void read_tank_motion(const Context& c, Map& tank, Scene& s) {
       const double n = std::sqrt(mo.axis[0] * mo.axis[0] + mo.axis[1] * mo.axis[1] + mo.axis[2] * mo.axis[2]);
       if (n < 1e-12) fail(c, m.node()["axis"], "tank.motion.axis", "the axis is zero");
       for (double& v : mo.axis) v /= n;
-    } else {
-      m["axis"];  // 2D turns about z; a given axis is reported by finish() as unknown
+    } else if (m.has("axis")) {
+      fail(c, m.node()["axis"], "tank.motion.axis", "a 2D tank turns about z: axis is a 3D key");
     }
   };
   if (mo.kind == "harmonic_translation") {

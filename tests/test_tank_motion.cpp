@@ -153,6 +153,8 @@ TEST_CASE("tank motion keys are validated with file, line and key", "[tank_motio
              Catch::Contains("tank.motion.direction: the direction is zero"));
   CHECK_THAT(error_of(with_motion("{ kind: harmonic_rotation, amplitude: 0.1, angular_frequency: 1 }")),
              Catch::Contains("tank.motion.pivot: required key is missing"));
+  CHECK_THAT(error_of(with_motion("{ kind: harmonic_rotation, pivot: [0, 0], axis: [1, 0, 0], amplitude: 0.1, angular_frequency: 1 }")),
+             Catch::Contains("tank.motion.axis: a 2D tank turns about z"));
   CHECK_THAT(error_of(with_motion("{ kind: harmonic_translation, direction: [1, 0], amplitude: -1, angular_frequency: 1 }")),
              Catch::Contains("tank.motion.amplitude: expected the amplitude (m) in (0, inf]"));
   // tables: the CSV's own file and line
