@@ -22,6 +22,7 @@ BulletWorld::BulletWorld(const Vec3& gravity, bool planar)
 }
 
 BulletWorld::~BulletWorld() {
+  for (auto& c : constraints_) world_->removeConstraint(c.get());
   for (auto& b : bodies_) world_->removeRigidBody(b.get());
   for (auto& b : statics_) world_->removeRigidBody(b.get());
 }
@@ -78,6 +79,12 @@ int BulletWorld::add_body(std::unique_ptr<btCollisionShape> shape, double mass, 
   motions_.push_back(std::move(motion));
   bodies_.push_back(std::move(body));
   return static_cast<int>(bodies_.size()) - 1;
+}
+
+void BulletWorld::add_hinge(int body, const Vec3& pivot, const Vec3& axis) {
+  auto hinge = std::make_unique<btHingeConstraint>(*bodies_[body], bt(pivot), bt(axis));
+  world_->addConstraint(hinge.get(), true);
+  constraints_.push_back(std::move(hinge));
 }
 
 void BulletWorld::apply(int body, const Vec3& force, const Vec3& torque) {

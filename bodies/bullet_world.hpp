@@ -16,6 +16,7 @@ class btDiscreteDynamicsWorld;
 class btCollisionShape;
 class btRigidBody;
 class btDefaultMotionState;
+class btTypedConstraint;
 
 namespace flotsam {
 
@@ -41,6 +42,9 @@ class BulletWorld {
   // Returns the body's index. The shape is owned by the world from here on.
   int add_body(std::unique_ptr<btCollisionShape> shape, double mass, const Vec3& inertia, const RigidState& start,
                double friction, double restitution);
+  // A hinge of the body to the world through `pivot` about `axis` (both in the body's frame, about its
+  // centre of mass).
+  void add_hinge(int body, const Vec3& pivot, const Vec3& axis);
   // Principal inertia (diagonal, body frame) of a shape of this mass, from Bullet's formulas.
   static Vec3 local_inertia(const btCollisionShape& shape, double mass);
 
@@ -57,6 +61,7 @@ class BulletWorld {
   std::vector<std::unique_ptr<btCollisionShape>> shapes_;
   std::vector<std::unique_ptr<btDefaultMotionState>> motions_;
   std::vector<std::unique_ptr<btRigidBody>> statics_, bodies_;
+  std::vector<std::unique_ptr<btTypedConstraint>> constraints_;
   bool planar_;
 };
 

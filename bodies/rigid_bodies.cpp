@@ -52,7 +52,7 @@ Vec3 predicted_acceleration(const RigidBody<Dim>& b, const Vec3& gravity) {
 template <int Dim>
 Vec3 predicted_angular_acceleration(const RigidBody<Dim>& b) {
   const Vec3 t = fluid_torque(b);
-  const Vec3 total = t + held(b.contact_torque, t);
+  const Vec3 total = t + held(b.contact_torque, t) + b.joint_torque;  // the hinge's spring is a known load
   if (Dim == 2) return Vec3(0, 0, total.z() / b.inertia.z());
   return world_inertia(b).ldlt().solve(total);
 }
@@ -122,6 +122,10 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
       auto shape = b.shape.bullet_shape(depth, margin);
       if (!in.mesh) b.inertia = BulletWorld::local_inertia(*shape, b.mass);
       b.bullet = world_->add_body(std::move(shape), b.mass, b.inertia, b.state, in.friction, in.restitution);
+      if (in.hinge) {  // the pivot and axis in the body's frame
+        const Quaternion qi = b.state.orientation.conjugate();
+        world_->add_hinge(b.bullet, qi * (in.hinge_pivot - b.state.position), qi * in.hinge_axis);
+      }
     }  // a passive body's inertia is its particles' (add_particles)
     bodies_.push_back(std::move(b));
   }
@@ -214,9 +218,19 @@ template <int Dim>
 void RigidBodies<Dim>::step(double dt) {
   if (!world_) return;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    if (bodies_[b].passive) continue;
-    previous_[b] = bodies_[b].state;
-    world_->apply(bodies_[b].bullet, bodies_[b].force, bodies_[b].torque);
+    auto& body = bodies_[b];
+    if (body.passive) continue;
+    previous_[b] = body.state;
+    body.joint_torque = Vec3::Zero();
+    if (body.input.hinge) {
+      // The spring and the damper of the hinge, explicit over the step: -k angle - c angular velocity, the
+      // angle the body's turn about the axis from orientation 0 (the twist of its quaternion).
+      const Vec3& a = body.input.hinge_axis;
+      const Quaternion& q = body.state.orientation;
+      const double angle = 2 * std::atan2(q.vec().dot(a), q.w());
+      body.joint_torque = -(body.input.hinge_stiffness * angle + body.input.hinge_damping * body.state.angular_velocity.dot(a)) * a;
+    }
+    world_->apply(body.bullet, body.force, body.torque + body.joint_torque);
   }
   world_->step(dt);
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
@@ -227,7 +241,7 @@ void RigidBodies<Dim>::step(double dt) {
     // What is not the water's push or gravity was Bullet's contacts.
     body.contact_force = body.mass * (body.acceleration - gravity_) - body.force;
     body.angular_acceleration = (body.state.angular_velocity - previous_[b].angular_velocity) / dt;
-    body.contact_torque = world_inertia(body) * body.angular_acceleration - fluid_torque(body);
+    body.contact_torque = world_inertia(body) * body.angular_acceleration - fluid_torque(body) - body.joint_torque;
     // The next step's pressure solve sees the body with the contacts it is expected to keep, not with
     // the impulse of an impact: that stopped the body within this step, and carried into the next one
     // as an acceleration of the wall it pushed the water off the body (a circle landing at 0.6 m/s was

@@ -27,6 +27,10 @@ struct RigidBodyInput {
   Vec3 position, velocity, angular_velocity;
   Quaternion orientation;
   double friction = 0.5, restitution = 0;
+  // a hinge to the world with a torsional spring and a viscous damper (scene.hpp BodySpec::Joint)
+  bool hinge = false;
+  Vec3 hinge_pivot = Vec3::Zero(), hinge_axis = Vec3::UnitZ();
+  double hinge_stiffness = 0, hinge_damping = 0;
 };
 
 template <int Dim>
@@ -43,6 +47,7 @@ struct RigidBody {
   Vec3 force = Vec3::Zero(), torque = Vec3::Zero();  // the water's wrench of the last step (2D: times depth)
   Vec3 contact_force = Vec3::Zero();                 // what Bullet's contacts exerted over the last step
   Vec3 contact_torque = Vec3::Zero();                // the same, torque about the centre of mass
+  Vec3 joint_torque = Vec3::Zero();                  // the hinge's spring and damper over the last step
   // The acceleration the pressure solve sees the body with (strong coupling: the converged one).
   Vec3 acceleration = Vec3::Zero(), angular_acceleration = Vec3::Zero();
   bool strong = true;    // coupling bullet (strong) or bullet-explicit

@@ -649,7 +649,28 @@ Scene parse(const YAML::Node& root, const Context& c) {
       }
       b.friction = number(m, "friction", "the friction coefficient", non_negative, 0.5);
       b.restitution = number(m, "restitution", "the restitution coefficient", {0.0, 1.0}, 0.0);
+      if (m.has("joint")) {
+        Map j(c, m["joint"], p + ".joint");
+        b.joint.kind = choice(j, "kind", {"hinge"}, "");
+        b.joint.pivot = vector(j, "pivot", dim, "the point the body turns about (m)");
+        if (dim == 3) {
+          b.joint.axis = vector(j, "axis", 3, "the hinge's axis", {0, 0, 1});
+          const double n = std::sqrt(b.joint.axis[0] * b.joint.axis[0] + b.joint.axis[1] * b.joint.axis[1] +
+                                     b.joint.axis[2] * b.joint.axis[2]);
+          if (n < 1e-12) fail(c, j.node()["axis"], p + ".joint.axis", "the axis is zero");
+          for (double& v : b.joint.axis) v /= n;
+        } else if (j.has("axis")) {
+          fail(c, j.node()["axis"], p + ".joint.axis", "a 2D body turns about z: axis is a 3D key");
+        }
+        b.joint.stiffness = number(j, "stiffness", "the torsional spring's stiffness (N m/rad)", non_negative, 0.0);
+        b.joint.damping = number(j, "damping", "the viscous damper's coefficient (N m s/rad)", non_negative, 0.0);
+        j.finish();
+      } else {
+        m["joint"];
+      }
       b.coupling = choice(m, "coupling", {"bullet", "bullet-explicit", "koshizuka-oka"}, s.coupling);
+      if (b.joint.kind != "none" && b.coupling == "koshizuka-oka")
+        fail(c, m.node()["joint"], p + ".joint", "a joint is a Bullet constraint: the body needs coupling bullet or bullet-explicit");
       if (b.coupling == "koshizuka-oka" && s.fluid.model != "isph")
         fail(c, m.has("coupling") ? m.node()["coupling"] : top.node()["coupling"], m.has("coupling") ? p + ".coupling" : "coupling",
              "the koshizuka-oka coupling solves the body's particles in the pressure projection: it needs "
@@ -901,6 +922,17 @@ std::string to_yaml(const Scene& s) {
       e << YAML::Key << "friction" << YAML::Value << b.friction;
       e << YAML::Key << "restitution" << YAML::Value << b.restitution;
       e << YAML::Key << "coupling" << YAML::Value << b.coupling;
+      if (b.joint.kind != "none") {
+        e << YAML::Key << "joint" << YAML::Value << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << b.joint.kind;
+        e << YAML::Key << "pivot" << YAML::Value;
+        vec(b.joint.pivot);
+        if (s.dimension == 3) {
+          e << YAML::Key << "axis" << YAML::Value;
+          vec(b.joint.axis);
+        }
+        e << YAML::Key << "stiffness" << YAML::Value << b.joint.stiffness;
+        e << YAML::Key << "damping" << YAML::Value << b.joint.damping << YAML::EndMap;
+      }
       e << YAML::EndMap;
     }
     e << YAML::EndSeq;

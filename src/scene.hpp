@@ -50,6 +50,16 @@ struct BodySpec {
   std::vector<double> position, velocity, angular_velocity;  // angular velocity: 3 components (2D: {0, 0, w})
   std::vector<double> orientation;                           // quaternion w, x, y, z (2D: about z)
   double friction = 0.5, restitution = 0;
+  // A hinge to the world (Bullet bodies): the body turns about `axis` through `pivot` only, held by a
+  // torsional spring and a viscous damper, torque -stiffness angle - damping angular velocity, the angle
+  // about the axis measured from the body at orientation 0.
+  struct Joint {
+    std::string kind = "none";          // none | hinge
+    std::vector<double> pivot;          // m, dim components
+    std::vector<double> axis{0, 0, 1};  // 3D: the hinge's axis (made unit); 2D: z
+    double stiffness = 0;               // N m / rad
+    double damping = 0;                 // N m s / rad
+  } joint;
 };
 
 struct Scene {

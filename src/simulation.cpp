@@ -53,6 +53,12 @@ Simulation<Dim>::Simulation(const Scene& scene)
       for (int d = 0; d < Dim; ++d) in.position[d] = b.position[d], in.velocity[d] = b.velocity[d];
       in.angular_velocity = Vec3(b.angular_velocity[0], b.angular_velocity[1], b.angular_velocity[2]);
       in.orientation = Quaternion(b.orientation[0], b.orientation[1], b.orientation[2], b.orientation[3]);
+      if (b.joint.kind == "hinge") {
+        in.hinge = true;
+        for (int d = 0; d < Dim; ++d) in.hinge_pivot[d] = b.joint.pivot[d];
+        in.hinge_axis = Vec3(b.joint.axis[0], b.joint.axis[1], b.joint.axis[2]);
+        in.hinge_stiffness = b.joint.stiffness, in.hinge_damping = b.joint.damping;
+      }
       inputs.push_back(in);
     }
     std::vector<bool> walls(2 * Dim);

@@ -330,3 +330,27 @@ bodies:
   CHECK(behind < 0.004);
   CHECK(lowest > 0.02 - 0.002);  // on the floor, not through it
 }
+
+// In 3D a tank turns about any axis: the walls' velocity and acceleration are still the time derivatives
+// of their positions, and the normals turn with them.
+TEST_CASE("a 3D tank rolling about a tilted axis moves its walls consistently", "[tank_motion]") {
+  const auto m = TankMotion<3>::harmonic_rotation(Vec<3>(0.2, 0.1, -0.4), Eigen::Vector3d(1, 2, 0.5), 0.3, 2.5);
+  Particles<3> p;
+  for (const auto& x : {Vec<3>(0, 0, 0), Vec<3>(0.4, 0.3, 0.1), Vec<3>(-0.01, 0.2, 0.35)}) {
+    p.add(x, ParticleKind::wall, Vec<3>::Zero(), Vec<3>(0, 0, 1));
+    p.local.back() = x;
+    p.local_normal.back() = Vec<3>(0, 0, 1);
+  }
+  Particles<3> before = p, after = p;
+  const double t = 0.61, h = 1e-4;
+  m.place_walls(p, t, t);
+  m.place_walls(before, t - h, t - h);
+  m.place_walls(after, t + h, t + h);
+  const auto frame = m.frame(t);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    CHECK((p.velocity[i] - (after.position[i] - before.position[i]) / (2 * h)).norm() < 1e-6);
+    CHECK((p.acceleration[i] - (after.position[i] - 2 * p.position[i] + before.position[i]) / (h * h)).norm() < 1e-4);
+    CHECK((frame.to_rest(p.position[i]) - p.local[i]).norm() < 1e-14);
+    CHECK((p.normal[i] - frame.R * Vec<3>(0, 0, 1)).norm() < 1e-14);
+  }
+}
