@@ -46,9 +46,15 @@ int BulletWorld::add_static_box(const Vec3& centre, const Vec3& half, double fri
   return static_cast<int>(statics_.size()) - 1;
 }
 
-void BulletWorld::set_wall_pose(int wall, const Vec3& centre, const Quaternion& q) {
-  // a kinematic body is moved through its motion state, which Bullet reads at the step
-  statics_[wall]->getMotionState()->setWorldTransform(btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()), bt(centre)));
+void BulletWorld::set_wall_pose(int wall, const Vec3& centre, const Quaternion& q, bool teleport) {
+  // a kinematic body is moved through its motion state, which Bullet reads at the step; teleported, its
+  // last pose is the new one too, so that Bullet sees no velocity
+  const btTransform t(btQuaternion(q.x(), q.y(), q.z(), q.w()), bt(centre));
+  statics_[wall]->getMotionState()->setWorldTransform(t);
+  if (teleport) {
+    statics_[wall]->setWorldTransform(t);
+    statics_[wall]->setInterpolationWorldTransform(t);
+  }
 }
 
 Vec3 BulletWorld::local_inertia(const btCollisionShape& shape, double mass) {

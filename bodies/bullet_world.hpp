@@ -38,7 +38,7 @@ class BulletWorld {
   // A tank wall. kinematic: it moves with the tank (set_wall_pose before each step; Bullet takes its
   // velocity from the change of pose over the step). Returns the wall's index.
   int add_static_box(const Vec3& centre, const Vec3& half, double friction, double restitution, bool kinematic = false);
-  void set_wall_pose(int wall, const Vec3& centre, const Quaternion& orientation);
+  void set_wall_pose(int wall, const Vec3& centre, const Quaternion& orientation, bool teleport = false);
   // Returns the body's index. The shape is owned by the world from here on.
   int add_body(std::unique_ptr<btCollisionShape> shape, double mass, const Vec3& inertia, const RigidState& start,
                double friction, double restitution);

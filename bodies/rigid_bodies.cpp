@@ -268,13 +268,14 @@ void RigidBodies<Dim>::place_particles(Particles<Dim>& p) const {
 }
 
 template <int Dim>
-void RigidBodies<Dim>::move_tank(const Vec<Dim>& c, const Vec<Dim>& d, const Eigen::Matrix<double, Dim, Dim>& R) {
+void RigidBodies<Dim>::move_tank(const Vec<Dim>& c, const Vec<Dim>& d, const Eigen::Matrix<double, Dim, Dim>& R,
+                                 bool teleport) {
   if (!world_) return;
   Eigen::Matrix3d R3 = Eigen::Matrix3d::Identity();
   R3.topLeftCorner<Dim, Dim>() = R;
   const Vec3 c3 = to3<Dim>(c), d3 = to3<Dim>(d);
   const Quaternion q(R3);
-  for (const auto& [wall, rest] : tank_walls_) world_->set_wall_pose(wall, c3 + d3 + R3 * (rest - c3), q);
+  for (const auto& [wall, rest] : tank_walls_) world_->set_wall_pose(wall, c3 + d3 + R3 * (rest - c3), q, teleport);
 }
 
 template <int Dim>

@@ -83,8 +83,9 @@ class RigidBodies {
   void move_passive_solids(Particles<Dim>& p, double dt);
 
   bool has_bullet() const { return world_ != nullptr; }  // some body is coupled through Bullet
-  // A moving tank's pose at the end of the coming Bullet step: x = c + d + R (X - c).
-  void move_tank(const Vec<Dim>& c, const Vec<Dim>& d, const Eigen::Matrix<double, Dim, Dim>& R);
+  // A moving tank's pose at the end of the coming Bullet step: x = c + d + R (X - c); teleport: put there
+  // at once (the start), not moved there over the step.
+  void move_tank(const Vec<Dim>& c, const Vec<Dim>& d, const Eigen::Matrix<double, Dim, Dim>& R, bool teleport = false);
   bool any_passive() const;
 
   // Strong coupling, one sub-iteration: the accelerations that the last wrench (with the last step's

@@ -7,8 +7,9 @@
 // The wall particles take the motion's velocity and acceleration,
 //   v = d' + theta' a x r,   acc = d'' + theta'' a x r + theta'^2 a x (a x r),   r = R (X - c),
 // because the pressure's wall condition needs both (the wall rows' (g - a_w) term, the water's divergence
-// and the no-slip viscous term). Every kind starts at rest position, d(0) = 0 and theta(0) = 0: the
-// scene's geometry is the tank there.
+// and the no-slip viscous term). The scene's geometry is the tank at rest, d = 0 and theta = 0; the
+// harmonic kinds start there, a table may start elsewhere (the water is then placed in the turned tank:
+// src/simulation.cpp).
 #pragma once
 #include <cmath>
 #include <vector>

@@ -16,7 +16,6 @@
 #include <set>
 #include <sstream>
 
-#include "cubic_spline.hpp"
 #include "triangle_mesh.hpp"
 
 namespace flotsam {
@@ -321,19 +320,6 @@ void read_tank_motion(const Context& c, Map& tank, Scene& s) {
       fail(c, m.node()["file"], "tank.motion.file",
            fmt::format("the table spans {} to {} s; it must cover the run, 0 to time.end = {} s", mo.rows.front()[0],
                        mo.rows.back()[0], s.time.end));
-    // the scene's geometry is the tank at rest: the motion starts there
-    std::vector<double> t;
-    for (const auto& r : mo.rows) t.push_back(r[0]);
-    for (std::size_t k = 1; k < mo.rows.front().size(); ++k) {
-      std::vector<double> y;
-      for (const auto& r : mo.rows) y.push_back(r[k]);
-      double v, slope, curvature;
-      CubicSpline(t, y).evaluate(0.0, v, slope, curvature);
-      if (std::abs(v) > 1e-9)
-        fail(c, m.node()["file"], "tank.motion.file",
-             fmt::format("the table's {} at t = 0 is {}, not 0: the scene's geometry is the tank at rest, where its "
-                         "motion starts", rot ? "angle" : fmt::format("displacement {}", "xyz"[k - 1]), v));
-    }
   }
   m.finish();
 }
@@ -508,6 +494,16 @@ Scene parse(const YAML::Node& root, const Context& c) {
   const YAML::Node water = top["water"];
   if (!water.IsSequence() || water.size() == 0)
     fail(c, water, "water", "expected a list of regions, e.g. - box: {min: [...], max: [...]}, got " + show(water));
+  // A tank that a table starts away from its rest pose holds the water that the boxes give in the world
+  // at t = 0, clipped to the turned tank: the boxes may then reach beyond the rest tank.
+  bool turned_start = false;
+  if (const auto& rows = s.tank.motion.rows; !rows.empty())
+    for (std::size_t k = 0; k + 1 < rows.size(); ++k)
+      if (rows[k][0] <= 0 && rows[k + 1][0] > 0) {
+        const double w = -rows[k][0] / (rows[k + 1][0] - rows[k][0]);
+        for (std::size_t col = 1; col < rows[k].size(); ++col)
+          turned_start = turned_start || std::abs((1 - w) * rows[k][col] + w * rows[k + 1][col]) > 0;
+      }
   for (std::size_t i = 0; i < water.size(); ++i) {
     const std::string p = fmt::format("water[{}]", i);
     Map region(c, water[i], p);
@@ -518,7 +514,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
       if (b.max[d] <= b.min[d])
         fail(c, box.node()["max"], p + ".box.max", fmt::format("component {} ({}) is not above min ({})", d, b.max[d], b.min[d]));
       const double eps = 1e-9 * s.tank.size[d];
-      if (b.min[d] < s.tank.origin[d] - eps || b.max[d] > s.tank.origin[d] + s.tank.size[d] + eps)
+      if (!turned_start && (b.min[d] < s.tank.origin[d] - eps || b.max[d] > s.tank.origin[d] + s.tank.size[d] + eps))
         fail(c, box.node(), p + ".box",
              fmt::format("the box [{}] .. [{}] lies outside the tank [{}] .. [{}]", fmt::join(b.min, ", "),
                          fmt::join(b.max, ", "), fmt::join(s.tank.origin, ", "),

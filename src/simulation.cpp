@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -18,6 +19,34 @@ Vec<Dim> to_vec(const std::vector<double>& v) {
   Vec<Dim> x;
   for (int d = 0; d < Dim; ++d) x[d] = v[d];
   return x;
+}
+
+template <int Dim>
+TankMotion<Dim> make_tank_motion(const Scene::TankMotion& mo) {
+  const Vec<Dim> pivot = mo.pivot.empty() ? Vec<Dim>::Zero() : to_vec<Dim>(mo.pivot);
+  const Eigen::Vector3d axis(mo.axis[0], mo.axis[1], mo.axis[2]);
+  if (mo.kind == "harmonic_translation")
+    return TankMotion<Dim>::harmonic_translation(to_vec<Dim>(mo.direction), mo.amplitude, mo.angular_frequency);
+  if (mo.kind == "harmonic_rotation") return TankMotion<Dim>::harmonic_rotation(pivot, axis, mo.amplitude, mo.angular_frequency);
+  std::vector<double> t;
+  for (const auto& r : mo.rows) t.push_back(r[0]);
+  std::vector<CubicSpline> splines;
+  for (std::size_t k = 1; k < mo.rows.front().size(); ++k) {
+    std::vector<double> y;
+    for (const auto& r : mo.rows) y.push_back(r[k]);
+    splines.emplace_back(t, y);
+  }
+  return TankMotion<Dim>::table(std::move(splines), mo.quantity == "rotation", pivot, axis);
+}
+
+// A table may start the tank away from its rest pose; the harmonic kinds start there.
+bool motion_start_is_off_rest(const Scene& s) {
+  const auto& mo = s.tank.motion;
+  if (mo.kind != "table") return false;
+  return with_dimension(s.dimension, [&]<int Dim>() {
+    const auto p = make_tank_motion<Dim>(mo).pose(0.0);
+    return p.d.norm() > 0 || p.theta != 0;
+  });
 }
 
 KernelType kernel_type(const std::string& name) {
@@ -41,7 +70,23 @@ Simulation<Dim>::Simulation(const Scene& scene)
 
   std::vector<Box<Dim>> boxes;
   for (const auto& b : scene.water) boxes.push_back({to_vec<Dim>(b.min), to_vec<Dim>(b.max)});
-  add_water(particles_, tank, boxes, dx);
+  const bool starts_turned = scene.tank.motion.kind != "none" && motion_start_is_off_rest(scene);
+  if (!starts_turned) {
+    add_water(particles_, tank, boxes, dx);
+  } else {
+    // A tank that starts away from its rest pose (a table's first row) holds still water: the tank's
+    // lattice filled, carried to where the tank stands at t = 0, and kept where the water boxes (world
+    // frame) are, so that the surface is level in the turned tank and the lattice follows its walls.
+    add_water(particles_, tank, {{tank.origin, Vec<Dim>(tank.origin + tank.size)}}, dx);
+    const auto start = make_tank_motion<Dim>(scene.tank.motion).frame(0.0);
+    for (auto& x : particles_.position) x = start.to_world(x);
+    particles_.retain([&](std::size_t i) {
+      return std::any_of(boxes.begin(), boxes.end(), [&](const Box<Dim>& b) {
+        const Vec<Dim>& x = particles_.position[i];
+        return (x.array() >= b.min.array()).all() && (x.array() < b.max.array()).all();
+      });
+    });
+  }
   add_tank_walls(particles_, tank, dx);
   if (!scene.bodies.empty()) {
     std::vector<RigidBodyInput> inputs;
@@ -68,23 +113,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
     bodies_->add_particles(particles_, kernel_.support());
   }
   if (const auto& mo = scene.tank.motion; mo.kind != "none") {
-    const Vec<Dim> pivot = mo.pivot.empty() ? Vec<Dim>::Zero() : to_vec<Dim>(mo.pivot);
-    const Eigen::Vector3d axis(mo.axis[0], mo.axis[1], mo.axis[2]);
-    if (mo.kind == "harmonic_translation") {
-      tank_motion_ = TankMotion<Dim>::harmonic_translation(to_vec<Dim>(mo.direction), mo.amplitude, mo.angular_frequency);
-    } else if (mo.kind == "harmonic_rotation") {
-      tank_motion_ = TankMotion<Dim>::harmonic_rotation(pivot, axis, mo.amplitude, mo.angular_frequency);
-    } else {
-      std::vector<double> t;
-      for (const auto& r : mo.rows) t.push_back(r[0]);
-      std::vector<CubicSpline> splines;
-      for (std::size_t k = 1; k < mo.rows.front().size(); ++k) {
-        std::vector<double> y;
-        for (const auto& r : mo.rows) y.push_back(r[k]);
-        splines.emplace_back(t, y);
-      }
-      tank_motion_ = TankMotion<Dim>::table(std::move(splines), mo.quantity == "rotation", pivot, axis);
-    }
+    tank_motion_ = make_tank_motion<Dim>(mo);
     // the walls' rest positions and normals, which the motion moves
     for (std::size_t i = 0; i < particles_.size(); ++i)
       if (particles_.kind[i] == ParticleKind::wall) {
@@ -92,6 +121,10 @@ Simulation<Dim>::Simulation(const Scene& scene)
         particles_.local_normal[i] = particles_.normal[i];
       }
     tank_motion_.place_walls(particles_, 0.0, 0.0);
+    if (bodies_) {  // Bullet's slabs where the tank stands at t = 0, with no velocity from getting there
+      const auto f = tank_motion_.frame(0.0);
+      bodies_->move_tank(f.c, f.d, f.R, true);
+    }
   }
   // Mass from the lattice sum, so that the resting lattice has summation density rho0 exactly.
   particles_.mass = rho0 / lattice_kernel_sum(kernel_, dx);

@@ -167,9 +167,6 @@ TEST_CASE("tank motion keys are validated with file, line and key", "[tank_motio
   const std::string brief = write_table("brief.csv", "time,x,y\n0,0,0\n0.3,0.01,0\n");
   CHECK_THAT(error_of(with_motion("{ kind: table, quantity: translation, file: " + brief + " }")),
              Catch::Contains("the table spans 0 to 0.3 s; it must cover the run, 0 to time.end = 0.5 s"));
-  const std::string tilted = write_table("tilted.csv", "time,angle\n0,0.28\n1,0.1\n");
-  CHECK_THAT(error_of(with_motion("{ kind: table, quantity: rotation, pivot: [0, 0], file: " + tilted + " }")),
-             Catch::Contains("the table's angle at t = 0 is 0.28, not 0"));
   CHECK_THAT(error_of(with_motion("{ kind: table, quantity: rotation, pivot: [0, 0], file: nowhere.csv }")),
              Catch::Contains("cannot open the motion table"));
   // bodies of either coupling ride in a moving tank; damping zones cannot yet
@@ -353,4 +350,37 @@ TEST_CASE("a 3D tank rolling about a tilted axis moves its walls consistently", 
     CHECK((frame.to_rest(p.position[i]) - p.local[i]).norm() < 1e-14);
     CHECK((p.normal[i] - frame.R * Vec<3>(0, 0, 1)).norm() < 1e-14);
   }
+}
+
+// A table may start the tank turned (the sloshing absorber is released from 16 degrees): the water is then
+// the turned tank's lattice cut level by the world's water box. A tank held at 0.1 rad: its surface is
+// level across the tank and stays so over 0.5 s. The cut leaves a staircase of particles along the surface,
+// and the ISPH surface's known noise (docs/validation.md) then grows from it: measured mean speed 0.011 m/s
+// at 0.25 s, 0.013 at 0.5 s, 0.040 at 1.5 s (largest 0.35 m/s), where the same tank held at rest stays
+// below 3e-4 m/s. The test bounds the mean at 0.5 s to catch a worse start.
+TEST_CASE("a tank that starts turned holds still water with a level surface", "[tank_motion]") {
+  const std::string held = write_table("held.csv", "time,angle\n0,0.1\n1,0.1\n");
+  const std::string text = "name: turned\ndimension: 2\nfluid: { model: isph, spacing: 0.01 }\ntime: { end: 0.5 }\n"
+                           "tank: { size: [0.4, 0.3], motion: { kind: table, quantity: rotation, pivot: [0.2, 0], file: " +
+                           held + " } }\nwater:\n  - box: { min: [-0.1, -0.1], max: [0.5, 0.12] }\n";
+  Simulation<2> sim(load_scene_text(text, "turned.yaml"));
+  const auto& p = sim.particles();
+  const std::size_t water = p.count(ParticleKind::water);
+  sim.run(nullptr);
+  double fastest = 0, mean = 0, top_left = -1, top_right = -1;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != ParticleKind::water) continue;
+    fastest = std::max(fastest, p.velocity[i].norm());
+    mean += p.velocity[i].norm() / static_cast<double>(water);
+    const double x = p.position[i].x();
+    if (x > 0.08 && x < 0.12) top_left = std::max(top_left, p.position[i].y());
+    if (x > 0.28 && x < 0.32) top_right = std::max(top_right, p.position[i].y());
+  }
+  INFO(water << " water particles; after 0.5 s mean speed " << mean << " m/s, fastest " << fastest
+             << " m/s; surface at x = 0.1 m: " << top_left
+             << " m, at x = 0.3 m: " << top_right << " m");
+  CHECK(mean < 0.02);
+  CHECK(fastest < 0.3);
+  CHECK(std::abs(top_left - top_right) < 0.01);  // level within a spacing (the tank's floor drops 0.02 m)
+  CHECK(top_left == Approx(0.115).margin(0.01));
 }
