@@ -16,6 +16,7 @@
 #include <set>
 #include <sstream>
 
+#include "cubic_spline.hpp"
 #include "triangle_mesh.hpp"
 
 namespace flotsam {
@@ -230,6 +231,25 @@ std::vector<std::string> choices(Map& m, const std::string& key, const std::vect
   return out;
 }
 
+// A direction: `dim` numbers, not all zero, made unit.
+std::vector<double> unit_vector(Map& m, const std::string& key, int dim, const std::string& what,
+                                const std::vector<double>& fallback = {}) {
+  std::vector<double> v = vector(m, key, dim, what, fallback);
+  double n2 = 0;
+  for (double x : v) n2 += x * x;
+  if (n2 < 1e-24) fail(m.context(), m.node()[key], m.path(key), "the " + key + " is zero");
+  for (double& x : v) x /= std::sqrt(n2);
+  return v;
+}
+
+// The axis a `who` (tank, body) turns about: a 3D scene's `axis` key (default z), made unit; in 2D it
+// turns about z and has no such key.
+std::vector<double> rotation_axis(Map& m, int dim, const std::string& what, const std::string& who) {
+  if (dim == 3) return unit_vector(m, "axis", 3, what, {0, 0, 1});
+  if (m.has("axis")) fail(m.context(), m.node()["axis"], m.path("axis"), "a 2D " + who + " turns about z: axis is a 3D key");
+  return {0, 0, 1};
+}
+
 // A motion table (CSV): lines starting with '#' and a header line of names are skipped; then rows of
 // `columns` numbers, time strictly increasing. Errors name the file and line.
 std::vector<std::vector<double>> read_motion_table(const std::string& path, std::size_t columns,
@@ -280,21 +300,10 @@ void read_tank_motion(const Context& c, Map& tank, Scene& s) {
   mo.kind = choice(m, "kind", {"harmonic_translation", "harmonic_rotation", "table"}, "");
   auto rotation_keys = [&] {
     mo.pivot = vector(m, "pivot", dim, "the point the tank turns about (m)");
-    if (dim == 3) {
-      mo.axis = vector(m, "axis", 3, "the axis the tank turns about", {0, 0, 1});
-      const double n = std::sqrt(mo.axis[0] * mo.axis[0] + mo.axis[1] * mo.axis[1] + mo.axis[2] * mo.axis[2]);
-      if (n < 1e-12) fail(c, m.node()["axis"], "tank.motion.axis", "the axis is zero");
-      for (double& v : mo.axis) v /= n;
-    } else if (m.has("axis")) {
-      fail(c, m.node()["axis"], "tank.motion.axis", "a 2D tank turns about z: axis is a 3D key");
-    }
+    mo.axis = rotation_axis(m, dim, "the axis the tank turns about", "tank");
   };
   if (mo.kind == "harmonic_translation") {
-    mo.direction = vector(m, "direction", dim, "the direction of the motion");
-    double n = 0;
-    for (double v : mo.direction) n += v * v;
-    if (n < 1e-24) fail(c, m.node()["direction"], "tank.motion.direction", "the direction is zero");
-    for (double& v : mo.direction) v /= std::sqrt(n);
+    mo.direction = unit_vector(m, "direction", dim, "the direction of the motion");
     mo.amplitude = number(m, "amplitude", "the amplitude (m)", positive);
     mo.angular_frequency = number(m, "angular_frequency", "the angular frequency (rad/s)", positive);
   } else if (mo.kind == "harmonic_rotation") {
@@ -320,6 +329,16 @@ void read_tank_motion(const Context& c, Map& tank, Scene& s) {
       fail(c, m.node()["file"], "tank.motion.file",
            fmt::format("the table spans {} to {} s; it must cover the run, 0 to time.end = {} s", mo.rows.front()[0],
                        mo.rows.back()[0], s.time.end));
+    // where the tank stands at t = 0, by the spline the run moves it with
+    std::vector<double> t;
+    for (const auto& r : mo.rows) t.push_back(r[0]);
+    for (std::size_t col = 1; col < mo.rows.front().size(); ++col) {
+      std::vector<double> y;
+      for (const auto& r : mo.rows) y.push_back(r[col]);
+      double value, slope, curvature;
+      CubicSpline(t, y).evaluate(0.0, value, slope, curvature);
+      mo.starts_off_rest = mo.starts_off_rest || value != 0;
+    }
   }
   m.finish();
 }
@@ -496,14 +515,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
     fail(c, water, "water", "expected a list of regions, e.g. - box: {min: [...], max: [...]}, got " + show(water));
   // A tank that a table starts away from its rest pose holds the water that the boxes give in the world
   // at t = 0, clipped to the turned tank: the boxes may then reach beyond the rest tank.
-  bool turned_start = false;
-  if (const auto& rows = s.tank.motion.rows; !rows.empty())
-    for (std::size_t k = 0; k + 1 < rows.size(); ++k)
-      if (rows[k][0] <= 0 && rows[k + 1][0] > 0) {
-        const double w = -rows[k][0] / (rows[k + 1][0] - rows[k][0]);
-        for (std::size_t col = 1; col < rows[k].size(); ++col)
-          turned_start = turned_start || std::abs((1 - w) * rows[k][col] + w * rows[k + 1][col]) > 0;
-      }
+  const bool turned_start = s.tank.motion.starts_off_rest;
   for (std::size_t i = 0; i < water.size(); ++i) {
     const std::string p = fmt::format("water[{}]", i);
     Map region(c, water[i], p);
@@ -649,15 +661,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
         Map j(c, m["joint"], p + ".joint");
         b.joint.kind = choice(j, "kind", {"hinge"}, "");
         b.joint.pivot = vector(j, "pivot", dim, "the point the body turns about (m)");
-        if (dim == 3) {
-          b.joint.axis = vector(j, "axis", 3, "the hinge's axis", {0, 0, 1});
-          const double n = std::sqrt(b.joint.axis[0] * b.joint.axis[0] + b.joint.axis[1] * b.joint.axis[1] +
-                                     b.joint.axis[2] * b.joint.axis[2]);
-          if (n < 1e-12) fail(c, j.node()["axis"], p + ".joint.axis", "the axis is zero");
-          for (double& v : b.joint.axis) v /= n;
-        } else if (j.has("axis")) {
-          fail(c, j.node()["axis"], p + ".joint.axis", "a 2D body turns about z: axis is a 3D key");
-        }
+        b.joint.axis = rotation_axis(j, dim, "the hinge's axis", "body");
         b.joint.stiffness = number(j, "stiffness", "the torsional spring's stiffness (N m/rad)", non_negative, 0.0);
         b.joint.damping = number(j, "damping", "the viscous damper's coefficient (N m s/rad)", non_negative, 0.0);
         j.finish();

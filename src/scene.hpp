@@ -116,6 +116,7 @@ struct Scene {
     std::string quantity;                    // table: translation | rotation
     std::string file, file_path;             // table: as the scene gave it, and where it was read
     std::vector<std::vector<double>> rows;   // table: time (s), then dim displacements (m) or the angle (rad)
+    bool starts_off_rest = false;            // table: its motion at t = 0 is not zero (the tank starts turned)
   };
   struct Tank {
     std::vector<double> origin, size;

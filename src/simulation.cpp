@@ -39,16 +39,6 @@ TankMotion<Dim> make_tank_motion(const Scene::TankMotion& mo) {
   return TankMotion<Dim>::table(std::move(splines), mo.quantity == "rotation", pivot, axis);
 }
 
-// A table may start the tank away from its rest pose; the harmonic kinds start there.
-bool motion_start_is_off_rest(const Scene& s) {
-  const auto& mo = s.tank.motion;
-  if (mo.kind != "table") return false;
-  return with_dimension(s.dimension, [&]<int Dim>() {
-    const auto p = make_tank_motion<Dim>(mo).pose(0.0);
-    return p.d.norm() > 0 || p.theta != 0;
-  });
-}
-
 KernelType kernel_type(const std::string& name) {
   return name == "wendland_c2" ? KernelType::wendland_c2 : KernelType::cubic_spline;
 }
@@ -70,15 +60,15 @@ Simulation<Dim>::Simulation(const Scene& scene)
 
   std::vector<Box<Dim>> boxes;
   for (const auto& b : scene.water) boxes.push_back({to_vec<Dim>(b.min), to_vec<Dim>(b.max)});
-  const bool starts_turned = scene.tank.motion.kind != "none" && motion_start_is_off_rest(scene);
-  if (!starts_turned) {
+  if (scene.tank.motion.kind != "none") tank_motion_ = make_tank_motion<Dim>(scene.tank.motion);
+  if (!scene.tank.motion.starts_off_rest) {
     add_water(particles_, tank, boxes, dx);
   } else {
     // A tank that starts away from its rest pose (a table's first row) holds still water: the tank's
     // lattice filled, carried to where the tank stands at t = 0, and kept where the water boxes (world
     // frame) are, so that the surface is level in the turned tank and the lattice follows its walls.
     add_water(particles_, tank, {{tank.origin, Vec<Dim>(tank.origin + tank.size)}}, dx);
-    const auto start = make_tank_motion<Dim>(scene.tank.motion).frame(0.0);
+    const auto start = tank_motion_.frame(0.0);
     for (auto& x : particles_.position) x = start.to_world(x);
     particles_.retain([&](std::size_t i) {
       return std::any_of(boxes.begin(), boxes.end(), [&](const Box<Dim>& b) {
@@ -112,8 +102,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
                                                  tank.size, walls, scene.tank.motion.kind != "none");
     bodies_->add_particles(particles_, kernel_.support());
   }
-  if (const auto& mo = scene.tank.motion; mo.kind != "none") {
-    tank_motion_ = make_tank_motion<Dim>(mo);
+  if (tank_motion_.moves()) {
     // the walls' rest positions and normals, which the motion moves
     for (std::size_t i = 0; i < particles_.size(); ++i)
       if (particles_.kind[i] == ParticleKind::wall) {

@@ -12,6 +12,7 @@
 #include "bullet_world.hpp"
 #include "scene.hpp"
 #include "shape.hpp"
+#include "rigid_body_cases.hpp"
 #include "simulation.hpp"
 
 using namespace flotsam;
@@ -195,36 +196,8 @@ probes:
 // and eddy viscosity the box heaves by 2 cm at 0.06-0.1 m/s mean after 3 s in the 1 m tank
 // (docs/validation.md).
 TEST_CASE("a floating box dropped from the surface comes to rest at its Archimedes draft", "[bodies][validation]") {
-  const char* text = R"(name: drop
-dimension: 2
-fluid: { model: isph, spacing: 0.01, turbulence: smagorinsky, pressure_poisson: { relaxation: 0.05 } }
-time: { end: 4.0 }
-tank: { size: [0.6, 0.5] }
-water:
-  - box: { min: [0, 0], max: [0.6, 0.3] }
-bodies:
-  - { name: box, shape: { rectangle: [0.2, 0.1] }, density: 500, position: [0.3, 0.35] }
-damping_zones:
-  - { start: [0.12, 0], end: [0, 0], rate: 20 }
-  - { start: [0.48, 0], end: [0.6, 0], rate: 20 }
-probes:
-  - { name: level_left, kind: water_level, position: [0.05, 0] }
-  - { name: level_right, kind: water_level, position: [0.55, 0] }
-)";
-  Simulation<2> sim(load_scene_text(text, "drop.yaml"));
-  const auto& box = sim.bodies()->bodies()[0];
-  double draft_sum = 0, speed_sum = 0, lowest = 1, highest = 0;
-  int samples = 0;
-  while (sim.time() < 4.0 - 1e-12) {
-    sim.step();
-    if (sim.time() < 3.0) continue;
-    const double y = box.state.position.y();
-    speed_sum += box.state.velocity.norm();
-    lowest = std::min(lowest, y), highest = std::max(highest, y);
-    draft_sum += 0.5 * (sim.probe_values()[0] + sim.probe_values()[1]) - (y - 0.05);
-    ++samples;
-  }
-  const double draft = draft_sum / samples, speed = speed_sum / samples;
+  Simulation<2> sim(load_scene_text(cases::drop_scene("bullet"), "drop.yaml"));
+  const auto [lowest, highest, speed, draft] = cases::run_drop(sim);
   INFO("over 3-4 s: centre " << lowest << "-" << highest << " m (at rest 0.3167 m), mean speed " << speed
                              << " m/s, mean draft " << draft << " m (Archimedes 0.05 m)");
   CHECK(highest - lowest < 0.005);
@@ -279,56 +252,9 @@ bodies:
 // 5 radii from the floor and the surface; walls raise the added mass a little. The acceleration is the
 // slope of the body's velocity over the first 10 ms (10 steps). With the strong coupling (the default)
 // it holds for s = 1.5 and for s = 0.5, where the explicit hand-off blows up (docs/validation.md).
-namespace {
-void check_release(double s) {
-  const std::string text = R"(name: release
-dimension: 2
-fluid: { model: isph, spacing: 0.01 }
-time: { end: 0.01 }
-tank: { size: [0.6, 0.8] }
-water:
-  - box: { min: [0, 0], max: [0.6, 0.6] }
-bodies:
-  - { name: c, shape: { circle: 0.05 }, density: )" + std::to_string(1000 * s) + R"(, position: [0.3, 0.35] }
-)";
-  Simulation<2> sim(load_scene_text(text, "release.yaml"));
-  std::vector<double> t, v;
-  while (sim.time() < 0.01 - 1e-12) {
-    sim.step();
-    t.push_back(sim.time());
-    v.push_back(sim.bodies()->bodies()[0].state.velocity.y());
-  }
-  double st = 0, sv = 0, stt = 0, stv = 0;
-  const double n = static_cast<double>(t.size());
-  for (std::size_t k = 0; k < t.size(); ++k) st += t[k], sv += v[k], stt += t[k] * t[k], stv += t[k] * v[k];
-  const double a = (n * stv - st * sv) / (n * stt - st * st), expected = -9.81 * (s - 1) / (s + 1);
-  INFO("s = " << s << ": initial acceleration " << a << " m/s^2, ideal fluid " << expected);
-  CHECK(a == Approx(expected).epsilon(0.15));
-  // no sign oscillation: the acceleration of every step has the sign of the expected one
-  for (std::size_t k = 1; k < v.size(); ++k) CHECK((v[k] - v[k - 1]) * expected > 0);
-}
-}  // namespace
-
-TEST_CASE("release from rest of a heavy circle, strong coupling", "[bodies][validation]") { check_release(1.5); }
-TEST_CASE("release from rest of a light circle, strong coupling", "[bodies][validation]") { check_release(0.5); }
-
-namespace {
-// A circle moving through a free blob of water (no walls, no gravity), with the scene's fluid block.
-std::string momentum_scene(const std::string& fluid, double end) {
-  return "name: momentum\ndimension: 2\nfluid: " + fluid + "\ngravity: [0, 0]\ntime: { end: " + std::to_string(end) +
-         " }\ntank: { size: [1.0, 1.0], walls: [] }\nwater:\n  - box: { min: [0.3, 0.3], max: [0.7, 0.7] }\n"
-         "bodies:\n  - { name: c, shape: { circle: 0.05 }, density: 800, position: [0.5, 0.5], "
-         "velocity: [0.5, 0.2], angular_velocity: 3 }\n";
-}
-
-Vec<2> water_momentum(const Simulation<2>& sim) {  // per metre of depth
-  Vec<2> m = Vec<2>::Zero();
-  const auto& p = sim.particles();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] == ParticleKind::water) m += p.mass * p.velocity[i];
-  return m;
-}
-}  // namespace
+// The case itself is tests/rigid_body_cases.hpp's, shared with the passive solid.
+TEST_CASE("release from rest of a heavy circle, strong coupling", "[bodies][validation]") { cases::check_release(1.5, "bullet"); }
+TEST_CASE("release from rest of a light circle, strong coupling", "[bodies][validation]") { cases::check_release(0.5, "bullet"); }
 
 // Water and a body exchange momentum exactly under WCSPH, whose pair terms are symmetric: a circle moving
 // through a free blob of water (no walls, no gravity) with Bullet integrating it; the total momentum of
@@ -336,10 +262,10 @@ Vec<2> water_momentum(const Simulation<2>& sim) {  // per metre of depth
 // form, which is not pairwise: docs/methods.md.)
 TEST_CASE("water and a body keep their total momentum, WCSPH", "[bodies][wcsph]") {
   Simulation<2> sim(load_scene_text(
-      momentum_scene("{ model: wcsph, spacing: 0.01, wcsph: { sound_speed: 10, artificial_viscosity: 0.05 } }", 0.02),
+      cases::momentum_scene("{ model: wcsph, spacing: 0.01, wcsph: { sound_speed: 10, artificial_viscosity: 0.05 } }", 0.02, "bullet"),
       "momentum.yaml"));
   const auto& body = sim.bodies()->bodies()[0];
-  auto total = [&] { return Vec<2>(water_momentum(sim) + body.mass * body.state.velocity.head<2>()); };
+  auto total = [&] { return Vec<2>(cases::water_momentum(sim) + body.mass * body.state.velocity.head<2>()); };
   const Vec<2> p0 = total();
   sim.run(nullptr);
   const double scale = body.mass * 0.5;
@@ -354,14 +280,14 @@ TEST_CASE("water and a body keep their total momentum, WCSPH", "[bodies][wcsph]"
 // plus body lose momentum at the rate of the gradient's error. Measured (0.1 s, dx = 0.01 m): the body
 // passes 1.6 of its 3.4 kg m/s to the water and the total falls by 4.4 % of the body's initial momentum
 // (2.7 % of it in the first 10 ms, the water's impulsive start, measured before the gradient's fitted
-// surface pressure, with which the total was 4.3 %). Without gravity the strong
+// surface pressure, with which the total was 4.3 %; 4.2 % on 2 threads with this build). Without gravity the strong
 // coupling's tolerance is in units of the standard gravity (with |g| = 0 it never converged).
 TEST_CASE("water and a body keep their total momentum to the gradient's accuracy, ISPH", "[bodies]") {
-  Simulation<2> sim(load_scene_text(momentum_scene("{ model: isph, spacing: 0.01 }", 0.1), "momentum.yaml"));
+  Simulation<2> sim(load_scene_text(cases::momentum_scene("{ model: isph, spacing: 0.01 }", 0.1, "bullet"), "momentum.yaml"));
   const auto& body = sim.bodies()->bodies()[0];
   const Vec<2> p0 = body.mass * body.state.velocity.head<2>();
   sim.run(nullptr);
-  const Vec<2> pb = body.mass * body.state.velocity.head<2>(), pw = water_momentum(sim);
+  const Vec<2> pb = body.mass * body.state.velocity.head<2>(), pw = cases::water_momentum(sim);
   INFO("body " << p0.transpose() << " -> " << pb.transpose() << ", water 0 -> " << pw.transpose());
   CHECK((p0 - pb).norm() > 0.3 * p0.norm());       // a real exchange: the water took much of it
   CHECK((pw + pb - p0).norm() < 0.06 * p0.norm());  // lost to the gradient's error, measured 4.4 %

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "passive_solid.hpp"
+#include "rigid_body_cases.hpp"
 #include "scene.hpp"
 #include "simulation.hpp"
 
@@ -160,39 +161,10 @@ bodies:
 // 2 threads, over 3-4 s: draft 0.0512 m (+2.4 %), mean centre 0.3169 m, range 6.2 mm, mean speed
 // 0.016 m/s; 21 s wall against 70 s for the Bullet box (no sub-iterations).
 TEST_CASE("a passive solid box dropped from the surface comes to rest at its Archimedes draft", "[passive_solid][validation]") {
-  const char* text = R"(name: drop
-dimension: 2
-fluid: { model: isph, spacing: 0.01, turbulence: smagorinsky, pressure_poisson: { relaxation: 0.05 } }
-time: { end: 4.0 }
-tank: { size: [0.6, 0.5] }
-coupling: koshizuka-oka
-water:
-  - box: { min: [0, 0], max: [0.6, 0.3] }
-bodies:
-  - { name: box, shape: { rectangle: [0.2, 0.1] }, density: 500, position: [0.3, 0.35] }
-damping_zones:
-  - { start: [0.12, 0], end: [0, 0], rate: 20 }
-  - { start: [0.48, 0], end: [0.6, 0], rate: 20 }
-probes:
-  - { name: level_left, kind: water_level, position: [0.05, 0] }
-  - { name: level_right, kind: water_level, position: [0.55, 0] }
-)";
-  Simulation<2> sim(load_scene_text(text, "drop.yaml"));
+  Simulation<2> sim(load_scene_text(cases::drop_scene("koshizuka-oka"), "drop.yaml"));
   REQUIRE_FALSE(sim.bodies()->has_bullet());
-  const auto& box = sim.bodies()->bodies()[0];
-  CHECK(box.mass == Approx(10.0));
-  double draft_sum = 0, speed_sum = 0, lowest = 1, highest = 0;
-  int samples = 0;
-  while (sim.time() < 4.0 - 1e-12) {
-    sim.step();
-    if (sim.time() < 3.0) continue;
-    const double y = box.state.position.y();
-    speed_sum += box.state.velocity.norm();
-    lowest = std::min(lowest, y), highest = std::max(highest, y);
-    draft_sum += 0.5 * (sim.probe_values()[0] + sim.probe_values()[1]) - (y - 0.05);
-    ++samples;
-  }
-  const double draft = draft_sum / samples, speed = speed_sum / samples;
+  CHECK(sim.bodies()->bodies()[0].mass == Approx(10.0));
+  const auto [lowest, highest, speed, draft] = cases::run_drop(sim);
   INFO("over 3-4 s: centre " << lowest << "-" << highest << " m (at rest 0.3167 m), mean speed " << speed
                              << " m/s, mean draft " << draft << " m (Archimedes 0.05 m)");
   CHECK(draft == Approx(0.05).epsilon(0.03));
@@ -204,38 +176,8 @@ probes:
 // Release from rest of a submerged circle as a passive solid: the same scene and formula as the Bullet
 // test, a = g (s - 1)/(s + C_a), C_a = 1, within 15 %, every step's acceleration of the expected sign.
 // Measured: s = 1.5: -1.830 m/s^2 (-6.7 %); s = 0.5: 3.252 m/s^2 (-0.5 %).
-namespace {
-void check_passive_release(double s) {
-  const std::string text = R"(name: release
-dimension: 2
-fluid: { model: isph, spacing: 0.01 }
-time: { end: 0.01 }
-tank: { size: [0.6, 0.8] }
-coupling: koshizuka-oka
-water:
-  - box: { min: [0, 0], max: [0.6, 0.6] }
-bodies:
-  - { name: c, shape: { circle: 0.05 }, density: )" + std::to_string(1000 * s) + R"(, position: [0.3, 0.35] }
-)";
-  Simulation<2> sim(load_scene_text(text, "release.yaml"));
-  std::vector<double> t, v;
-  while (sim.time() < 0.01 - 1e-12) {
-    sim.step();
-    t.push_back(sim.time());
-    v.push_back(sim.bodies()->bodies()[0].state.velocity.y());
-  }
-  double st = 0, sv = 0, stt = 0, stv = 0;
-  const double n = static_cast<double>(t.size());
-  for (std::size_t k = 0; k < t.size(); ++k) st += t[k], sv += v[k], stt += t[k] * t[k], stv += t[k] * v[k];
-  const double a = (n * stv - st * sv) / (n * stt - st * st), expected = -9.81 * (s - 1) / (s + 1);
-  INFO("s = " << s << ": initial acceleration " << a << " m/s^2, ideal fluid " << expected);
-  CHECK(a == Approx(expected).epsilon(0.15));
-  for (std::size_t k = 1; k < v.size(); ++k) CHECK((v[k] - v[k - 1]) * expected > 0);
-}
-}  // namespace
-
-TEST_CASE("release from rest of a heavy passive solid circle", "[passive_solid][validation]") { check_passive_release(1.5); }
-TEST_CASE("release from rest of a light passive solid circle", "[passive_solid][validation]") { check_passive_release(0.5); }
+TEST_CASE("release from rest of a heavy passive solid circle", "[passive_solid][validation]") { cases::check_release(1.5, "koshizuka-oka"); }
+TEST_CASE("release from rest of a light passive solid circle", "[passive_solid][validation]") { cases::check_release(0.5, "koshizuka-oka"); }
 
 TEST_CASE("the koshizuka-oka coupling is refused under WCSPH with file, line and key", "[passive_solid][scene]") {
   const char* text = "name: x\ndimension: 2\nfluid: { model: wcsph, spacing: 0.01 }\ntime: { end: 0.1 }\n"
@@ -250,32 +192,13 @@ TEST_CASE("the koshizuka-oka coupling is refused under WCSPH with file, line and
 // acceleration is the corrected difference form for water and solid particles alike, which is not
 // pairwise, so the total is kept only to the gradient's accuracy. Measured (0.1 s): the body passes 1.6 of
 // its 3.4 kg m/s to the water, and water plus body lose 0.70 % of the body's initial momentum (the Bullet
-// coupling, whose water and body take different forms of the pressure force, loses 4.4 %).
+// coupling, whose water and body take different forms of the pressure force, loses 4.2 % on 2 threads).
 TEST_CASE("water and a passive solid keep their total momentum to the gradient's accuracy", "[passive_solid]") {
-  const char* text = R"(name: momentum
-dimension: 2
-fluid: { model: isph, spacing: 0.01 }
-gravity: [0, 0]
-time: { end: 0.1 }
-tank: { size: [1.0, 1.0], walls: [] }
-coupling: koshizuka-oka
-water:
-  - box: { min: [0.3, 0.3], max: [0.7, 0.7] }
-bodies:
-  - { name: c, shape: { circle: 0.05 }, density: 800, position: [0.5, 0.5], velocity: [0.5, 0.2], angular_velocity: 3 }
-)";
-  Simulation<2> sim(load_scene_text(text, "momentum.yaml"));
+  Simulation<2> sim(load_scene_text(cases::momentum_scene("{ model: isph, spacing: 0.01 }", 0.1, "koshizuka-oka"), "momentum.yaml"));
   const auto& body = sim.bodies()->bodies()[0];
-  auto water = [&] {
-    Vec<2> m = Vec<2>::Zero();
-    const auto& p = sim.particles();
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.kind[i] == ParticleKind::water) m += p.mass * p.velocity[i];
-    return m;
-  };
   const Vec<2> p0 = body.mass * body.state.velocity.head<2>();
   sim.run(nullptr);
-  const Vec<2> pb = body.mass * body.state.velocity.head<2>(), pw = water();
+  const Vec<2> pb = body.mass * body.state.velocity.head<2>(), pw = cases::water_momentum(sim);
   INFO("body " << p0.transpose() << " -> " << pb.transpose() << ", water 0 -> " << pw.transpose() << "; lost "
                << (pw + pb - p0).norm() / p0.norm() * 100 << " % of the body's");
   CHECK((p0 - pb).norm() > 0.3 * p0.norm());
