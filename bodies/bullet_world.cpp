@@ -93,6 +93,27 @@ void BulletWorld::add_hinge(int body, const Vec3& pivot, const Vec3& axis) {
   constraints_.push_back(std::move(hinge));
 }
 
+void BulletWorld::add_fixed(int body) {
+  btRigidBody& b = *bodies_[body];
+  auto weld = std::make_unique<btFixedConstraint>(b, btTypedConstraint::getFixedBody(), btTransform::getIdentity(),
+                                                 b.getCenterOfMassTransform());
+  world_->addConstraint(weld.get(), true);
+  constraints_.push_back(std::move(weld));
+}
+
+void BulletWorld::set_state(int body, const RigidState& s) {
+  btRigidBody& b = *bodies_[body];
+  const btTransform t(btQuaternion(s.orientation.x(), s.orientation.y(), s.orientation.z(), s.orientation.w()),
+                      bt(s.position));
+  b.setCenterOfMassTransform(t);
+  b.getMotionState()->setWorldTransform(t);
+  b.setInterpolationWorldTransform(t);
+  b.setLinearVelocity(bt(s.velocity));
+  b.setAngularVelocity(bt(s.angular_velocity));
+  b.setInterpolationLinearVelocity(bt(s.velocity));
+  b.setInterpolationAngularVelocity(bt(s.angular_velocity));
+}
+
 void BulletWorld::apply(int body, const Vec3& force, const Vec3& torque) {
   bodies_[body]->applyCentralForce(bt(force));
   bodies_[body]->applyTorque(bt(torque));

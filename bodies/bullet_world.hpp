@@ -45,6 +45,10 @@ class BulletWorld {
   // A hinge of the body to the world through `pivot` about `axis` (both in the body's frame, about its
   // centre of mass).
   void add_hinge(int body, const Vec3& pivot, const Vec3& axis);
+  // The body welded to the world where it stands now.
+  void add_fixed(int body);
+  // The body put at this state at once (a body held by a stop: after each step, back where it is held).
+  void set_state(int body, const RigidState& s);
   // Principal inertia (diagonal, body frame) of a shape of this mass, from Bullet's formulas.
   static Vec3 local_inertia(const btCollisionShape& shape, double mass);
 

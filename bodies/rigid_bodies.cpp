@@ -7,6 +7,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <tuple>
+
+#include <fmt/format.h>
 
 namespace flotsam {
 
@@ -45,16 +49,57 @@ Vec3 held(const Vec3& contact, const Vec3& other) {
 
 template <int Dim>
 Vec3 predicted_acceleration(const RigidBody<Dim>& b, const Vec3& gravity) {
+  if (b.held) return Vec3::Zero();
   const Vec3 loads = b.force + b.mass * gravity;
   return (loads + held(b.contact_force, loads)) / b.mass;
 }
 
 template <int Dim>
 Vec3 predicted_angular_acceleration(const RigidBody<Dim>& b) {
+  if (b.held) return Vec3::Zero();
   const Vec3 t = fluid_torque(b);
   const Vec3 total = t + held(b.contact_torque, t) + b.joint_torque;  // the hinge's spring is a known load
   if (Dim == 2) return Vec3(0, 0, total.z() / b.inertia.z());
   return world_inertia(b).ldlt().solve(total);
+}
+
+// A primitive's or a container's mass, centre of mass (shape frame) and principal inertia, with the
+// structure it carries. A container is its boxes; a primitive's own inertia is Bullet's formula's.
+struct MassProperties {
+  double mass = 0;
+  Vec3 centre = Vec3::Zero(), inertia = Vec3::Zero();
+};
+
+template <int Dim>
+MassProperties mass_properties(const BodyShape<Dim>& shape, const RigidBodyInput& in, double depth, double margin) {
+  const double density = in.mass > 0 ? in.mass / shape.volume(depth) : in.density;
+  // pieces: mass, centre (shape frame), inertia about that centre (body axes, diagonal)
+  std::vector<std::tuple<double, Vec3, Vec3>> pieces;
+  if (shape.kind == ShapeKind::container) {
+    for (const auto& [c, h] : shape.container_boxes()) {
+      Vec3 len = Vec3::Constant(depth);
+      for (int d = 0; d < Dim; ++d) len[d] = 2 * h[d];
+      const double m = density * len.prod();
+      const Vec3 L2 = len.cwiseProduct(len);
+      pieces.emplace_back(m, to3<Dim>(c), Vec3(L2.y() + L2.z(), L2.x() + L2.z(), L2.x() + L2.y()) * (m / 12));
+    }
+  } else {
+    const double m = density * shape.volume(depth);
+    pieces.emplace_back(m, Vec3::Zero(), BulletWorld::local_inertia(*shape.bullet_shape(depth, margin), m));
+  }
+  if (in.structure_mass > 0) pieces.emplace_back(in.structure_mass, in.structure_centre, in.structure_inertia);
+  MassProperties out;
+  for (const auto& [m, c, I] : pieces) out.mass += m, out.centre += m * c;
+  out.centre /= out.mass;
+  // parallel axes: about the common centre the tensor stays diagonal, as the structure's centre lies on
+  // an axis of the shape's symmetry (the scene checks it in 3D)
+  Eigen::Matrix3d tensor = Eigen::Matrix3d::Zero();
+  for (const auto& [m, c, I] : pieces) {
+    const Vec3 r = c - out.centre;
+    tensor += Eigen::Matrix3d(I.asDiagonal()) + m * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+  }
+  out.inertia = tensor.diagonal();
+  return out;
 }
 
 // Acceleration of the body's point at r from its centre: A + alpha x r + omega x (omega x r).
@@ -114,18 +159,22 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
     } else {
       b.shape = BodyShape<Dim>::from_scene(in.shape_name, in.size);
       b.volume = b.shape.volume(depth);
-      b.mass = in.mass > 0 ? in.mass : in.density * b.volume;
+      const MassProperties mp = mass_properties(b.shape, in, depth, margin);
+      b.mass = mp.mass;
+      b.inertia = mp.inertia;
+      for (int d = 0; d < Dim; ++d) b.shape.centre_of_mass[d] = mp.centre[d];
+      b.state.position = in.position + in.orientation * mp.centre;  // the scene places the shape's centre
     }
     b.passive = in.coupling == "koshizuka-oka";
     b.strong = in.coupling == "bullet";
+    b.held = in.held_until > 0;
     if (!b.passive) {
-      auto shape = b.shape.bullet_shape(depth, margin);
-      if (!in.mesh) b.inertia = BulletWorld::local_inertia(*shape, b.mass);
-      b.bullet = world_->add_body(std::move(shape), b.mass, b.inertia, b.state, in.friction, in.restitution);
+      b.bullet = world_->add_body(b.shape.bullet_shape(depth, margin), b.mass, b.inertia, b.state, in.friction, in.restitution);
       if (in.hinge) {  // the pivot and axis in the body's frame
         const Quaternion qi = b.state.orientation.conjugate();
         world_->add_hinge(b.bullet, qi * (in.hinge_pivot - b.state.position), qi * in.hinge_axis);
       }
+      if (in.fixed) world_->add_fixed(b.bullet);
     }  // a passive body's inertia is its particles' (add_particles)
     bodies_.push_back(std::move(b));
   }
@@ -151,6 +200,7 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
     std::vector<Vec3> q3;
     for (auto& q : samples[k]) q -= centroid, q3.push_back(to3<Dim>(q));
     b.state.position += b.state.orientation * to3<Dim>(centroid);
+    b.shape.centre_of_mass += centroid;
     b.particle_inertia = particle_inertia(q3);
     const double particle_mass = b.mass / static_cast<double>(samples[k].size());
     b.inertia = b.particle_inertia.diagonal() * particle_mass;
@@ -161,7 +211,7 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
     for (std::size_t k = 0; k < bodies_.size(); ++k) {
       const auto& b = bodies_[k];
       const Vec<Dim> q = from3<Dim>(b.state.orientation.conjugate() * (to3<Dim>(p.position[i]) - b.state.position));
-      if ((q.cwiseAbs() - b.shape.bounding_half()).maxCoeff() > dx_) continue;  // far outside: skip the distance
+      if (((q - b.shape.bounding_centre()).cwiseAbs() - b.shape.bounding_half()).maxCoeff() > dx_) continue;  // far outside: skip the distance
       const double sd = b.shape.signed_distance(q);
       if (sd < 0) return false;
       if (sd < dx_)
@@ -181,6 +231,41 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
     bodies_[k].particles = samples[k].size();
   }
   place_particles(p);
+}
+
+template <int Dim>
+std::size_t RigidBodies<Dim>::fill_container(Particles<Dim>& p, std::size_t k, double depth, const Vec<Dim>& up) const {
+  const RigidBody<Dim>& b = bodies_[k];
+  const BodyShape<Dim>& shape = b.shape;
+  // The cavity's lattice, dx/2 from its inner faces, up to the rim (shape frame), and where it stands.
+  constexpr int top = Dim - 1;
+  Eigen::Matrix<int, Dim, 1> n;
+  for (int d = 0; d < Dim; ++d) n[d] = std::max(1, static_cast<int>(std::floor(2 * shape.half[d] / dx_ + 1e-9)));
+  std::vector<Vec<Dim>> world;
+  std::vector<double> height;
+  Eigen::Matrix<int, Dim, 1> i = Eigen::Matrix<int, Dim, 1>::Zero();
+  for (;;) {
+    Vec<Dim> s;
+    for (int d = 0; d < Dim; ++d) s[d] = (d == top ? 0.0 : -shape.half[d]) + (i[d] + 0.5) * dx_;
+    world.push_back(from3<Dim>(b.state.position + b.state.orientation * to3<Dim>(Vec<Dim>(s - shape.centre_of_mass))));
+    height.push_back(world.back().dot(up));
+    int d = 0;
+    while (d < Dim && ++i[d] >= n[d]) i[d++] = 0;
+    if (d == Dim) break;
+  }
+  // As many particles as the upright container holds at that depth: the lowest ones where it stands,
+  // which is the water below a level surface.
+  std::size_t count = 1;
+  for (int d = 0; d < top; ++d) count *= static_cast<std::size_t>(n[d]);
+  count *= static_cast<std::size_t>(std::max(0L, std::lround(depth / dx_)));
+  if (count > world.size())
+    throw std::runtime_error(fmt::format("container '{}' holds {} m of water at most, not {} m", b.input.name,
+                                         2 * shape.half[top], depth));
+  std::vector<std::size_t> order(world.size());
+  for (std::size_t j = 0; j < order.size(); ++j) order[j] = j;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t c) { return height[a] < height[c]; });
+  for (std::size_t j = 0; j < count; ++j) p.add(world[order[j]], ParticleKind::water);
+  return count;
 }
 
 template <int Dim>
@@ -215,12 +300,13 @@ void RigidBodies<Dim>::gather_wrench(const Particles<Dim>& p, const std::vector<
 }
 
 template <int Dim>
-void RigidBodies<Dim>::step(double dt) {
+void RigidBodies<Dim>::step(double dt, double end_time) {
   if (!world_) return;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     auto& body = bodies_[b];
     if (body.passive) continue;
     previous_[b] = body.state;
+    body.held = end_time - dt < body.input.held_until - 1e-12 * dt;  // released in the step that passes it
     body.joint_torque = Vec3::Zero();
     if (body.input.hinge) {
       // The spring and the damper of the hinge, explicit over the step: -k angle - c angular velocity, the
@@ -230,12 +316,13 @@ void RigidBodies<Dim>::step(double dt) {
       const double angle = 2 * std::atan2(q.vec().dot(a), q.w());
       body.joint_torque = -(body.input.hinge_stiffness * angle + body.input.hinge_damping * body.state.angular_velocity.dot(a)) * a;
     }
-    world_->apply(body.bullet, body.force, body.torque + body.joint_torque);
+    if (!body.held) world_->apply(body.bullet, body.force, body.torque + body.joint_torque);
   }
   world_->step(dt);
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     auto& body = bodies_[b];
     if (body.passive) continue;
+    if (body.held) world_->set_state(body.bullet, previous_[b]);  // the stop holds it: back where it was
     body.state = world_->state(body.bullet);
     body.acceleration = (body.state.velocity - previous_[b].velocity) / dt;
     // What is not the water's push or gravity was Bullet's contacts.
@@ -357,8 +444,9 @@ double RigidBodies<Dim>::relax(Particles<Dim>& p) {
     const Vec3 a = predicted_acceleration(body, gravity_), alpha = predicted_angular_acceleration(body);
     const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
     for (int k = 0; k < 3; ++k) {
-      residual_[6 * b + k] = body.strong ? a[k] - body.acceleration[k] : 0.0;
-      residual_[6 * b + 3 + k] = body.strong ? (alpha[k] - body.angular_acceleration[k]) * gyration : 0.0;
+      const bool iterated = body.strong && !body.held;
+      residual_[6 * b + k] = iterated ? a[k] - body.acceleration[k] : 0.0;
+      residual_[6 * b + 3 + k] = iterated ? (alpha[k] - body.angular_acceleration[k]) * gyration : 0.0;
     }
   }
   // Aitken's dynamic relaxation (Kuttler & Wall 2008) of the fixed point a = A(a)
@@ -375,7 +463,7 @@ double RigidBodies<Dim>::relax(Particles<Dim>& p) {
   double largest = 0;
   for (std::size_t b = 0; b < nb; ++b) {
     auto& body = bodies_[b];
-    if (!body.strong) continue;
+    if (!body.strong || body.held) continue;
     const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
     for (int k = 0; k < 3; ++k) {
       largest = std::max({largest, std::abs(residual_[6 * b + k]), std::abs(residual_[6 * b + 3 + k])});

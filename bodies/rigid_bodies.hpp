@@ -31,6 +31,13 @@ struct RigidBodyInput {
   bool hinge = false;
   Vec3 hinge_pivot = Vec3::Zero(), hinge_axis = Vec3::UnitZ();
   double hinge_stiffness = 0, hinge_damping = 0;
+  bool fixed = false;  // welded to the world where it starts
+  // The structure the shape sits on, which the water does not touch (the pendulum of a sloshing
+  // absorber): its mass (kg), its centre of mass in the shape's frame, and its inertia about that centre
+  // along the shape's axes (2D: z only).
+  double structure_mass = 0;
+  Vec3 structure_centre = Vec3::Zero(), structure_inertia = Vec3::Zero();
+  double held_until = 0;  // s: held where it starts until then (a stop block), its water settling
 };
 
 template <int Dim>
@@ -52,6 +59,7 @@ struct RigidBody {
   Vec3 acceleration = Vec3::Zero(), angular_acceleration = Vec3::Zero();
   bool strong = true;    // coupling bullet (strong) or bullet-explicit
   bool passive = false;  // coupling koshizuka-oka
+  bool held = false;     // held where it started (input.held_until not yet reached)
   int bullet = -1;       // the body's index in the Bullet world (-1: passive)
   // Passive: the inertia of its particles per unit particle mass, body frame (passive_solid.hpp), and the
   // density they carry (the body's mass over its particles' volume).
@@ -71,11 +79,14 @@ class RigidBodies {
 
   // Adds the body particles (support-deep below each surface) and removes the water they displace.
   void add_particles(Particles<Dim>& p, double support);
+  // Water standing in container k, `depth` deep were the container upright: its lattice (on the inner
+  // walls' spacing) where it stands, below the level that holds that much water. Returns the count.
+  std::size_t fill_container(Particles<Dim>& p, std::size_t k, double depth, const Vec<Dim>& up) const;
   // Sums the water's force (`reaction`, per particle, given to body `reaction_body`) into each body's
   // wrench about its centre of mass: per-thread partial sums, then a reduction in thread order.
   void gather_wrench(const Particles<Dim>& p, const std::vector<Vec<Dim>>& reaction,
                      const std::vector<std::int32_t>& reaction_body);
-  void step(double dt);  // Bullet: wrench, gravity, contacts over dt
+  void step(double dt, double end_time);  // Bullet: wrench, gravity, contacts over dt, to end_time
   void place_particles(Particles<Dim>& p) const;  // pose, rigid velocity and acceleration
   // Passive solids: the rigid motion of the velocities the projection gave their particles, the body
   // moved over dt with it, and its particles placed; force and torque are the rates of change of the

@@ -37,6 +37,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
   b_.resize(rows);
   x_.resize(rows);
   touches_dirichlet_.resize(rows);
+  impact_.resize(rows);
 
   const double inv_dt = 1.0 / dt, inv_dt2 = inv_dt * inv_dt;
   const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(rows);
@@ -83,8 +84,11 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
     // Not for bodies: their velocity is in the water rows' divergence instead (above), which lets the water
     // follow a body that moves away too; with the impact term the force on a sinking circle was ten times
     // noisier and set it spinning (docs/methods.md).
-    if (!water && diag > 0 && p.kind[i] != ParticleKind::body)
-      b += rho0 * inv_dt * (approach_sum / diag) * depth_sum;
+    // A container holds its water as a tank does: its rows take the condition too.
+    const bool walled = p.kind[i] != ParticleKind::body ||
+                        (static_cast<std::size_t>(p.body[i]) < container_.size() && container_[p.body[i]]);
+    impact_[row] = !water && diag > 0 && walled ? rho0 * inv_dt * (approach_sum / diag) * depth_sum : 0.0;
+    b += impact_[row];
     A_.diagonal[row] = diag > 0 ? diag : 1.0;  // an isolated row decouples with P = 0
     A_.count[row] = c;
     if (water) {
@@ -120,7 +124,7 @@ void PressurePoisson<Dim>::update_moving_rows(const Particles<Dim>& p, const Nei
       b += p.material_density[j] * a * wall_g.dot(xij);
       if (row_of_[j] < 0) b += a * p.pressure[j];
     });
-    b_[row] = b;
+    b_[row] = b + impact_[row];
   }
 }
 

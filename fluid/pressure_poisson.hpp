@@ -48,6 +48,9 @@ class PressurePoisson {
   // depends on the positions only: a strong coupling's sub-iterations reuse it, and its preconditioner).
   void update_moving_rows(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
                           double rho0, const Vec<Dim>& gravity);
+  // The bodies (by index) whose particles hold water in, as a tank's walls do: a container's rows take
+  // the walls' impact condition, without which a shoreline on its tilted floor blew up (docs/methods.md).
+  void set_container_bodies(std::vector<std::uint8_t> container) { container_ = std::move(container); }
   // Solves, warm-started from the particles' current pressure, and writes the result back to them.
   SolveReport solve(PressureSolver& solver, Particles<Dim>& p);
 
@@ -67,6 +70,8 @@ class PressurePoisson {
   std::vector<std::int64_t> component_state_;
   std::vector<std::uint8_t> pin_;
   std::vector<double> surface_pressure_;  // scratch of set_free_surface_pressure
+  std::vector<std::uint8_t> container_;   // per body: 1 for a container
+  std::vector<double> impact_;            // per row: the impact condition's share of the right-hand side
   std::size_t pinned_ = 0;
 };
 

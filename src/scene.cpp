@@ -511,7 +511,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
   // water
   if (!top.has("water")) top.missing("water", "a list of boxes");
   const YAML::Node water = top["water"];
-  if (!water.IsSequence() || water.size() == 0)
+  if (!water.IsSequence())
     fail(c, water, "water", "expected a list of regions, e.g. - box: {min: [...], max: [...]}, got " + show(water));
   // A tank that a table starts away from its rest pose holds the water that the boxes give in the world
   // at t = 0, clipped to the turned tank: the boxes may then reach beyond the rest tank.
@@ -519,9 +519,22 @@ Scene parse(const YAML::Node& root, const Context& c) {
   for (std::size_t i = 0; i < water.size(); ++i) {
     const std::string p = fmt::format("water[{}]", i);
     Map region(c, water[i], p);
-    if (!region.has("box")) region.missing("box", "a box with min and max");
+    if (region.has("container")) {  // the water in a container body; the body is checked once bodies are read
+      Map cm(c, region["container"], p + ".container");
+      WaterBox b;
+      b.container = text(cm, "body", "");
+      if (b.container.empty()) cm.missing("body", "the name of the container body the water stands in");
+      b.depth = number(cm, "depth", "the water's depth in the upright container (m)", positive);
+      cm.finish();
+      region.finish();
+      s.water.push_back(b);
+      continue;
+    }
+    if (!region.has("box")) region.missing("box", "a box with min and max, or container: {body, depth}");
     Map box(c, region["box"], p + ".box");
-    WaterBox b{vector(box, "min", dim, "the lower corner (m)"), vector(box, "max", dim, "the upper corner (m)")};
+    WaterBox b;
+    b.min = vector(box, "min", dim, "the lower corner (m)");
+    b.max = vector(box, "max", dim, "the upper corner (m)");
     for (int d = 0; d < dim; ++d) {
       if (b.max[d] <= b.min[d])
         fail(c, box.node()["max"], p + ".box.max", fmt::format("component {} ({}) is not above min ({})", d, b.max[d], b.min[d]));
@@ -545,29 +558,6 @@ Scene parse(const YAML::Node& root, const Context& c) {
     s.water.push_back(b);
   }
 
-  // The reference speed of sound: ten times the largest speed expected, that of a fall through the
-  // water's height, sqrt(2 |g| H) (seed 001; the density then varies by about 1 %).
-  if (s.fluid.wcsph.sound_speed == 0) {
-    double g2 = 0;
-    for (double v : s.gravity) g2 += v * v;
-    const double g = std::sqrt(g2);
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (const auto& b : s.water) {
-      double a = 0, z = 0;  // the box's extent along -g
-      for (int d = 0; d < dim; ++d) {
-        const double u = g > 0 ? -s.gravity[d] / g : 0;
-        a += u * (u > 0 ? b.min[d] : b.max[d]);
-        z += u * (u > 0 ? b.max[d] : b.min[d]);
-      }
-      lo = std::min(lo, a), hi = std::max(hi, z);
-    }
-    const double H = std::max(hi - lo, s.fluid.spacing);
-    // without gravity there is no default; only a WCSPH run needs one (ISPH keeps 0, unused)
-    if (g > 0) s.fluid.wcsph.sound_speed = 10 * std::sqrt(2 * g * H);
-    else if (s.fluid.model == "wcsph")
-      fail(c, top.node(), "fluid.wcsph.sound_speed", "no gravity to set a default from: give the sound speed (m/s)");
-  }
-
   // bodies
   s.coupling = choice(top, "coupling", {"bullet", "bullet-explicit", "koshizuka-oka"}, "bullet");
   s.coupling_tolerance = number(top, "coupling_tolerance", "the strong coupling's residual, in units of |g|", {0.0, 1.0, true, false}, 1e-3);
@@ -585,8 +575,8 @@ Scene parse(const YAML::Node& root, const Context& c) {
       // shape: a mapping with exactly one key, the shape's kind
       if (!m.has("shape")) m.missing("shape", dim == 2 ? "{rectangle: [lx, ly]} or {circle: r}" : "{box: [lx, ly, lz]}, {sphere: r}, {cylinder: {radius: r, length: l}} or {mesh: {file: F}}");
       const YAML::Node shape = m["shape"];
-      const std::vector<std::string> kinds = dim == 2 ? std::vector<std::string>{"rectangle", "circle"}
-                                                      : std::vector<std::string>{"box", "sphere", "cylinder", "mesh"};
+      const std::vector<std::string> kinds = dim == 2 ? std::vector<std::string>{"rectangle", "circle", "container"}
+                                                      : std::vector<std::string>{"box", "sphere", "cylinder", "mesh", "container"};
       if (!shape.IsMap() || shape.size() != 1)
         fail(c, shape, p + ".shape", fmt::format("expected one of {} with its size, e.g. {}", fmt::join(kinds, ", "),
                                                  dim == 2 ? "{rectangle: [0.1, 0.05]}" : "{box: [0.1, 0.1, 0.05]}"));
@@ -601,6 +591,11 @@ Scene parse(const YAML::Node& root, const Context& c) {
         b.size = vector(sm, b.shape, dim, "the full lengths along the body's axes (m)");
       } else if (b.shape == "sphere" || b.shape == "circle") {
         b.size = {number(sm, b.shape, "the radius (m)", positive)};
+      } else if (b.shape == "container") {
+        Map cm(c, sm[b.shape], sp);
+        b.size = vector(cm, "inner", dim, "the inner lengths along the body's axes, the last the walls' height (m)");
+        b.size.push_back(number(cm, "wall", "the thickness of the floor and the walls (m)", positive));
+        cm.finish();
       } else if (b.shape == "mesh") {
         Map mm(c, sm[b.shape], sp);
         if (!mm.has("file")) mm.missing("file", "the mesh file, .stl (binary or ASCII) or .obj, relative to the scene file");
@@ -631,6 +626,17 @@ Scene parse(const YAML::Node& root, const Context& c) {
       const double thinnest = (b.shape == "sphere" || b.shape == "circle" || b.shape == "cylinder")
                                   ? std::min(2 * b.size[0], b.shape == "cylinder" ? b.size[1] : 2 * b.size[0])
                                   : *std::min_element(b.size.begin(), b.size.end());
+      if (b.shape == "container") {
+        // its walls are a body's particles: a whole number of spacings thick, and thick enough that the
+        // water inside sees a full kernel support of them
+        const double t = b.size.back(), layers = t / s.fluid.spacing;
+        const double support = 2 * s.fluid.smoothing_ratio * s.fluid.spacing;
+        if (std::abs(layers - std::round(layers)) > 1e-6 || t < support - 1e-9 * t)
+          fail(c, sm[b.shape]["wall"], sp + ".wall",
+               fmt::format("the wall is {} m thick: give a whole number of spacings ({} m) of at least the kernel's "
+                           "support ({} m), so that the water inside meets a full wall",
+                           t, s.fluid.spacing, support));
+      }
       if (thinnest < 2 * s.fluid.spacing)
         fail(c, shape, sp, fmt::format("the body is {} m thin, less than two particle spacings ({} m): refine fluid.spacing "
                                        "or thicken the body", thinnest, 2 * s.fluid.spacing));
@@ -641,7 +647,29 @@ Scene parse(const YAML::Node& root, const Context& c) {
       if (has_density) b.density = number(m, "density", "the body's density (kg/m^3)", positive);
       else b.mass = number(m, "mass", "the body's mass (kg)", positive);
       m["density"], m["mass"];
-      b.position = vector(m, "position", dim, b.shape == "mesh" ? "the position of the mesh file's origin (m)" : "the position of the centre of mass (m)");
+      if (m.has("structure")) {
+        Map st(c, m["structure"], p + ".structure");
+        b.structure.mass = number(st, "mass", "the structure's mass (kg)", positive);
+        b.structure.centre = vector(st, "center_of_mass", dim, "the structure's centre of mass in the shape's frame (m)");
+        b.structure.inertia = dim == 2 ? std::vector<double>{number(st, "inertia", "the structure's inertia about its centre of mass, about z (kg m^2)", non_negative, 0.0)}
+                                       : vector(st, "inertia", 3, "the structure's principal inertia about its centre of mass along the shape's axes (kg m^2)", {0, 0, 0});
+        for (double I : b.structure.inertia)
+          if (I < 0) fail(c, st.node()["inertia"], p + ".structure.inertia", "an inertia is not negative");
+        if (dim == 3 && std::count_if(b.structure.centre.begin(), b.structure.centre.end(), [](double x) { return x != 0; }) > 1)
+          fail(c, st.node()["center_of_mass"], p + ".structure.center_of_mass",
+               "in 3D the structure's centre of mass must lie on one of the shape's axes (two of its components 0), so "
+               "that they stay the body's principal axes");
+        st.finish();
+        if (b.shape == "mesh")
+          fail(c, m.node()["structure"], p + ".structure", "a mesh body carries no structure: make it part of the mesh");
+      } else {
+        m["structure"];
+      }
+      b.held_until = number(m, "held_until", "the time a stop holds the body where it starts (s)", non_negative, 0.0);
+      const bool shape_centre = b.shape == "container" || b.structure.mass > 0;
+      b.position = vector(m, "position", dim, b.shape == "mesh" ? "the position of the mesh file's origin (m)"
+                                              : shape_centre ? "the position of the shape's centre (a container's: the middle of its inner floor) (m)"
+                                                             : "the position of the centre of mass (m)");
       b.velocity = vector(m, "velocity", dim, "the initial velocity (m/s)", std::vector<double>(dim, 0.0));
       if (dim == 2) {
         const double angle = number(m, "orientation", "the angle about z (rad)", {}, 0.0);
@@ -659,11 +687,13 @@ Scene parse(const YAML::Node& root, const Context& c) {
       b.restitution = number(m, "restitution", "the restitution coefficient", {0.0, 1.0}, 0.0);
       if (m.has("joint")) {
         Map j(c, m["joint"], p + ".joint");
-        b.joint.kind = choice(j, "kind", {"hinge"}, "");
-        b.joint.pivot = vector(j, "pivot", dim, "the point the body turns about (m)");
-        b.joint.axis = rotation_axis(j, dim, "the hinge's axis", "body");
-        b.joint.stiffness = number(j, "stiffness", "the torsional spring's stiffness (N m/rad)", non_negative, 0.0);
-        b.joint.damping = number(j, "damping", "the viscous damper's coefficient (N m s/rad)", non_negative, 0.0);
+        b.joint.kind = choice(j, "kind", {"hinge", "fixed"}, "");
+        if (b.joint.kind == "hinge") {
+          b.joint.pivot = vector(j, "pivot", dim, "the point the body turns about (m)");
+          b.joint.axis = rotation_axis(j, dim, "the hinge's axis", "body");
+          b.joint.stiffness = number(j, "stiffness", "the torsional spring's stiffness (N m/rad)", non_negative, 0.0);
+          b.joint.damping = number(j, "damping", "the viscous damper's coefficient (N m s/rad)", non_negative, 0.0);
+        }
         j.finish();
       } else {
         m["joint"];
@@ -671,6 +701,10 @@ Scene parse(const YAML::Node& root, const Context& c) {
       b.coupling = choice(m, "coupling", {"bullet", "bullet-explicit", "koshizuka-oka"}, s.coupling);
       if (b.joint.kind != "none" && b.coupling == "koshizuka-oka")
         fail(c, m.node()["joint"], p + ".joint", "a joint is a Bullet constraint: the body needs coupling bullet or bullet-explicit");
+      if (b.coupling == "koshizuka-oka" && (b.structure.mass > 0 || b.held_until > 0))
+        fail(c, m.node()[b.structure.mass > 0 ? "structure" : "held_until"], p + (b.structure.mass > 0 ? ".structure" : ".held_until"),
+             "a koshizuka-oka body is its particles, of one density, and moves with the water: a structure or a stop "
+             "needs coupling bullet or bullet-explicit");
       if (b.coupling == "koshizuka-oka" && s.fluid.model != "isph")
         fail(c, m.has("coupling") ? m.node()["coupling"] : top.node()["coupling"], m.has("coupling") ? p + ".coupling" : "coupling",
              "the koshizuka-oka coupling solves the body's particles in the pressure projection: it needs "
@@ -688,6 +722,55 @@ Scene parse(const YAML::Node& root, const Context& c) {
     }
   } else {
     top["bodies"];
+  }
+
+  if (s.water.empty() && s.bodies.empty())
+    fail(c, water, "water", "no water and no bodies: the scene has nothing to simulate");
+  // water standing in containers: the body is a container
+  for (std::size_t i = 0; i < s.water.size(); ++i) {
+    const WaterBox& w = s.water[i];
+    if (w.container.empty()) continue;
+    const YAML::Node at = water[i]["container"]["body"];
+    const std::string p = fmt::format("water[{}].container.body", i);
+    const auto body = std::find_if(s.bodies.begin(), s.bodies.end(), [&](const BodySpec& b) { return b.name == w.container; });
+    if (body == s.bodies.end()) fail(c, at, p, fmt::format("no body is named '{}'", w.container));
+    if (body->shape != "container")
+      fail(c, at, p, fmt::format("body '{}' is a {}, not a container", w.container, body->shape));
+    if (w.depth > body->size[dim - 1])
+      fail(c, water[i]["container"]["depth"], fmt::format("water[{}].container.depth", i),
+           fmt::format("{} m of water is more than container '{}' holds ({} m high)", w.depth, w.container, body->size[dim - 1]));
+    if (w.depth < s.fluid.spacing)
+      fail(c, water[i]["container"]["depth"], fmt::format("water[{}].container.depth", i),
+           fmt::format("{} m of water is less than one particle spacing ({} m)", w.depth, s.fluid.spacing));
+  }
+
+  // The reference speed of sound: ten times the largest speed expected, that of a fall through the
+  // water's height, sqrt(2 |g| H) (seed 001; the density then varies by about 1 %).
+  if (s.fluid.wcsph.sound_speed == 0) {
+    double g2 = 0;
+    for (double v : s.gravity) g2 += v * v;
+    const double g = std::sqrt(g2);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    double container_height = 0;  // water in a container may fall from its rim to its floor
+    for (const auto& b : s.water) {
+      if (!b.container.empty()) {
+        for (const auto& body : s.bodies)
+          if (body.name == b.container) container_height = std::max(container_height, body.size[dim - 1]);
+        continue;
+      }
+      double a = 0, z = 0;  // the box's extent along -g
+      for (int d = 0; d < dim; ++d) {
+        const double u = g > 0 ? -s.gravity[d] / g : 0;
+        a += u * (u > 0 ? b.min[d] : b.max[d]);
+        z += u * (u > 0 ? b.max[d] : b.min[d]);
+      }
+      lo = std::min(lo, a), hi = std::max(hi, z);
+    }
+    const double H = std::max({hi - lo, container_height, s.fluid.spacing});
+    // without gravity there is no default; only a WCSPH run needs one (ISPH keeps 0, unused)
+    if (g > 0) s.fluid.wcsph.sound_speed = 10 * std::sqrt(2 * g * H);
+    else if (s.fluid.model == "wcsph")
+      fail(c, top.node(), "fluid.wcsph.sound_speed", "no gravity to set a default from: give the sound speed (m/s)");
   }
 
   // probes
@@ -878,6 +961,11 @@ std::string to_yaml(const Scene& s) {
   e << YAML::EndMap;
   e << YAML::Key << "water" << YAML::Value << YAML::BeginSeq;
   for (const auto& b : s.water) {
+    if (!b.container.empty()) {
+      e << YAML::BeginMap << YAML::Key << "container" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << "body"
+        << YAML::Value << b.container << YAML::Key << "depth" << YAML::Value << b.depth << YAML::EndMap << YAML::EndMap;
+      continue;
+    }
     e << YAML::BeginMap << YAML::Key << "box" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "min" << YAML::Value;
     vec(b.min);
@@ -902,10 +990,24 @@ std::string to_yaml(const Scene& s) {
       else if (b.shape == "cylinder")
         e << YAML::BeginMap << YAML::Key << "radius" << YAML::Value << b.size[0] << YAML::Key << "length" << YAML::Value
           << b.size[1] << YAML::EndMap;
-      else e << b.size[0];
+      else if (b.shape == "container") {
+        e << YAML::BeginMap << YAML::Key << "inner" << YAML::Value;
+        vec(std::vector<double>(b.size.begin(), b.size.end() - 1));
+        e << YAML::Key << "wall" << YAML::Value << b.size.back() << YAML::EndMap;
+      } else e << b.size[0];
       e << YAML::EndMap;
       if (b.density > 0) e << YAML::Key << "density" << YAML::Value << b.density;
       else e << YAML::Key << "mass" << YAML::Value << b.mass;
+      if (b.structure.mass > 0) {
+        e << YAML::Key << "structure" << YAML::Value << YAML::BeginMap << YAML::Key << "mass" << YAML::Value << b.structure.mass;
+        e << YAML::Key << "center_of_mass" << YAML::Value;
+        vec(b.structure.centre);
+        e << YAML::Key << "inertia" << YAML::Value;
+        if (s.dimension == 2) e << b.structure.inertia[0];
+        else vec(b.structure.inertia);
+        e << YAML::EndMap;
+      }
+      if (b.held_until > 0) e << YAML::Key << "held_until" << YAML::Value << b.held_until;
       e << YAML::Key << "position" << YAML::Value;
       vec(b.position);
       e << YAML::Key << "velocity" << YAML::Value;
@@ -924,6 +1026,9 @@ std::string to_yaml(const Scene& s) {
       e << YAML::Key << "coupling" << YAML::Value << b.coupling;
       if (b.joint.kind != "none") {
         e << YAML::Key << "joint" << YAML::Value << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << b.joint.kind;
+      }
+      if (b.joint.kind == "fixed") e << YAML::EndMap;
+      if (b.joint.kind == "hinge") {
         e << YAML::Key << "pivot" << YAML::Value;
         vec(b.joint.pivot);
         if (s.dimension == 3) {

@@ -16,8 +16,12 @@ struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Water at the start: a box (world frame), or the water standing in a container body, `depth` deep were
+// the container upright (in a tilted one, the same amount below a level surface).
 struct WaterBox {
   std::vector<double> min, max;
+  std::string container;  // the body's name; empty: a box
+  double depth = 0;       // m
 };
 
 // A sensor sampled every step: `pressure` at a point (a kernel-weighted mean of the water's pressure,
@@ -37,24 +41,37 @@ struct DampingZoneSpec {
 };
 
 // A rigid body. Shapes: box (3 full lengths), sphere (radius), cylinder (radius, length along the body's
-// z axis) in 3D; rectangle (2 full lengths), circle (radius) in 2D.
+// z axis) in 3D; rectangle (2 full lengths), circle (radius) in 2D; container (inner lengths, the last
+// its height, then the wall thickness; open along the last axis) in both.
 struct BodySpec {
   std::string name, shape, coupling;
-  std::vector<double> size;  // box/rectangle: lengths; sphere/circle: {radius}; cylinder: {radius, length}
+  std::vector<double> size;  // box/rectangle: lengths; sphere/circle: {radius}; cylinder: {radius, length};
+                             // container: inner lengths, then the wall thickness
   // mesh (3D): the file as the scene gave it, where it was found, its scale, and the checked triangles
   // (file frame, scaled). `position` and `orientation` place the file's origin and axes.
   std::string mesh_file, mesh_path;
   double mesh_scale = 1;
   std::shared_ptr<const TriangleMesh> mesh;
   double density = 0, mass = 0;  // one of them is given; the other is derived from the shape's volume
+  // position: of the centre of mass, or of the shape's centre when a structure moves that (a container's:
+  // the middle of its inner floor), or of a mesh file's origin
   std::vector<double> position, velocity, angular_velocity;  // angular velocity: 3 components (2D: {0, 0, w})
   std::vector<double> orientation;                           // quaternion w, x, y, z (2D: about z)
   double friction = 0.5, restitution = 0;
+  // What the body carries that the water does not touch (the pendulum under a sloshing absorber's
+  // container): its mass, its centre of mass in the shape's frame (its centre; a container's: the middle of
+  // its inner floor) and its inertia about that centre, 2D: about z, 3D: along the shape's axes.
+  struct Structure {
+    double mass = 0;                  // kg; 0: none
+    std::vector<double> centre;       // m, dim components
+    std::vector<double> inertia;      // kg m^2: 2D one, 3D three
+  } structure;
+  double held_until = 0;  // s: a stop holds the body where it starts until then (its water settles)
   // A hinge to the world (Bullet bodies): the body turns about `axis` through `pivot` only, held by a
   // torsional spring and a viscous damper, torque -stiffness angle - damping angular velocity, the angle
   // about the axis measured from the body at orientation 0.
   struct Joint {
-    std::string kind = "none";          // none | hinge
+    std::string kind = "none";          // none | hinge | fixed (welded to the world where it starts)
     std::vector<double> pivot;          // m, dim components
     std::vector<double> axis{0, 0, 1};  // 3D: the hinge's axis (made unit); 2D: z
     double stiffness = 0;               // N m / rad

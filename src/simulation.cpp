@@ -59,7 +59,8 @@ Simulation<Dim>::Simulation(const Scene& scene)
   tank.layers = scene.tank.wall_layers > 0 ? scene.tank.wall_layers : wall_layers_for(kernel_.support(), dx);
 
   std::vector<Box<Dim>> boxes;
-  for (const auto& b : scene.water) boxes.push_back({to_vec<Dim>(b.min), to_vec<Dim>(b.max)});
+  for (const auto& b : scene.water)
+    if (b.container.empty()) boxes.push_back({to_vec<Dim>(b.min), to_vec<Dim>(b.max)});
   if (scene.tank.motion.kind != "none") tank_motion_ = make_tank_motion<Dim>(scene.tank.motion);
   if (!scene.tank.motion.starts_off_rest) {
     add_water(particles_, tank, boxes, dx);
@@ -94,6 +95,14 @@ Simulation<Dim>::Simulation(const Scene& scene)
         in.hinge_axis = Vec3(b.joint.axis[0], b.joint.axis[1], b.joint.axis[2]);
         in.hinge_stiffness = b.joint.stiffness, in.hinge_damping = b.joint.damping;
       }
+      in.fixed = b.joint.kind == "fixed";
+      if (b.structure.mass > 0) {
+        in.structure_mass = b.structure.mass;
+        for (int d = 0; d < Dim; ++d) in.structure_centre[d] = b.structure.centre[d];
+        if (Dim == 2) in.structure_inertia = Vec3(0, 0, b.structure.inertia[0]);
+        else in.structure_inertia = Vec3(b.structure.inertia[0], b.structure.inertia[1], b.structure.inertia[2]);
+      }
+      in.held_until = b.held_until;
       inputs.push_back(in);
     }
     std::vector<bool> walls(2 * Dim);
@@ -101,6 +110,14 @@ Simulation<Dim>::Simulation(const Scene& scene)
     bodies_ = std::make_unique<RigidBodies<Dim>>(inputs, to_vec<Dim>(scene.gravity), scene.depth, dx, tank.origin,
                                                  tank.size, walls, scene.tank.motion.kind != "none");
     bodies_->add_particles(particles_, kernel_.support());
+    // water standing in containers, added after the bodies' particles took their room
+    const Vec<Dim> g = to_vec<Dim>(scene.gravity);
+    const Vec<Dim> up = g.norm() > 0 ? Vec<Dim>(-g / g.norm()) : Vec<Dim>(Vec<Dim>::Unit(Dim - 1));
+    for (const auto& w : scene.water)
+      if (!w.container.empty()) {
+        const auto at = std::find_if(scene.bodies.begin(), scene.bodies.end(), [&](const auto& b) { return b.name == w.container; });
+        bodies_->fill_container(particles_, static_cast<std::size_t>(at - scene.bodies.begin()), w.depth, up);
+      }
   }
   if (tank_motion_.moves()) {
     // the walls' rest positions and normals, which the motion moves
@@ -171,6 +188,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
     par.shifting = scene.fluid.shifting;
     par.smagorinsky = scene.fluid.turbulence == "smagorinsky" ? scene.fluid.smagorinsky_constant : 0.0;
     par.body_reactions = bullet;
+    for (const auto& b : scene.bodies) par.container_bodies.push_back(b.shape == "container");
     isph_ = std::make_unique<Isph<Dim>>(particles_, kernel_, par, skin);
     assemble_isph_stages();
     // Density and free surface of the initial state, for frame 0.
@@ -322,7 +340,7 @@ void Simulation<Dim>::add_body_stages(const Fluid& f, const std::string& wrench_
                 const auto f = tank_motion_.frame(time_);
                 bodies_->move_tank(f.c, f.d, f.R);
               }
-              bodies_->step(dt_);
+              bodies_->step(dt_, time_);
               bodies_->place_particles(particles_);
             });
 }

@@ -82,7 +82,7 @@ bodies:
   };
   CHECK(error_of("  - { name: a, shape: { circle: 0.05 }, density: 500, position: [0.2, 0.2] }\n").empty());
   CHECK_THAT(error_of("  - { name: a, shape: { sphere: 0.05 }, density: 500, position: [0.2, 0.2] }\n"),
-             Catch::Contains("scene.yaml:9:25: bodies[0].shape.sphere: unknown key (expected one of: rectangle, circle)"));
+             Catch::Contains("scene.yaml:9:25: bodies[0].shape.sphere: unknown key (expected one of: rectangle, circle, container)"));
   CHECK_THAT(error_of("  - { name: a, shape: { circle: 0.05 }, density: 500, mass: 2, position: [0.2, 0.2] }\n"),
              Catch::Contains("bodies[0].mass: give exactly one of density (kg/m^3) or mass (kg)"));
   CHECK_THAT(error_of("  - { name: a, shape: { rectangle: [0.1, 0.015] }, mass: 2, position: [0.2, 0.2] }\n"),

@@ -2,7 +2,7 @@
 """A body's angle history, as seed 001 reports its sloshing absorber: the peaks, the damping ratio of each
 full cycle ending at a peak (logarithmic decrement), the frequency and the settling time.
 
-usage: angle_decay.py RUN.h5 [--body NAME] [--axis x|y|z] [--settle DEG] [--plot OUT.png]
+usage: angle_decay.py RUN.h5 [--body NAME] [--axis x|y|z] [--settle DEG] [--release S] [--plot OUT.png]
        angle_decay.py --self-test
 
 The angle is the body's turn about the axis (default z, the 2D bodies' axis), from
@@ -10,7 +10,9 @@ The angle is the body's turn about the axis (default z, the 2D bodies' axis), fr
 peak k, delta_k = ln(|theta_(k-2)| / |theta_k|) over the full cycle that ends there, and the damping ratio
 zeta_k = delta_k / sqrt(4 pi^2 + delta_k^2) (for a damped oscillator theta0 e^(-zeta w t) cos(w_d t),
 delta = 2 pi zeta / sqrt(1 - zeta^2), the same for every cycle). The settling time is the last time |angle|
-exceeds --settle degrees (default: 1 % of the first peak).
+exceeds --settle degrees (default: 1 % of the first peak). Times are from the body's release: a body held by
+a stop (`held_until` in the run's scene) is analysed from then on, as seed 001 times its structure from the
+instant of release (--release overrides).
 --self-test checks all of it on a damped oscillator with known zeta and frequency.
 """
 import argparse
@@ -72,6 +74,7 @@ def main():
     ap.add_argument("--body")
     ap.add_argument("--axis", default="z", choices=["x", "y", "z"])
     ap.add_argument("--settle", type=float, help="settled once |angle| stays below this (deg)")
+    ap.add_argument("--release", type=float, help="analyse from this time (s); default: the body's held_until")
     ap.add_argument("--plot")
     ap.add_argument("--self-test", action="store_true")
     a = ap.parse_args()
@@ -91,8 +94,18 @@ def main():
         g = f["bodies"][name]
         t = g["time"][:]
         angle = np.degrees(turn_about(g["orientation"][:], a.axis))
+        release = a.release
+        if release is None:
+            import yaml
+
+            scene = yaml.safe_load(f.attrs["scene"]) if "scene" in f.attrs else {}
+            held = [b.get("held_until", 0) for b in scene.get("bodies", []) if b.get("name") == name]
+            release = float(held[0]) if held else 0.0
+    keep = t >= release - 1e-9
+    t, angle = t[keep] - release, angle[keep]
     peaks, zetas, omega, settling, limit = analyse(t, angle, a.settle)
-    print(f"{a.run}: body '{name}', turn about {a.axis}; {len(peaks)} peaks")
+    print(f"{a.run}: body '{name}', turn about {a.axis}; {len(peaks)} peaks"
+          + (f"; times from its release at {release:g} s" if release > 0 else ""))
     for (tp, ap_), z in zip(peaks, [None, None] + [z for _, z in zetas]):
         print(f"  peak at {tp:8.3f} s: {ap_:+8.3f} deg" + (f"   zeta of the cycle ending here {z:.4f}" if z is not None else ""))
     if omega:
