@@ -47,16 +47,35 @@ Vec3 held(const Vec3& contact, const Vec3& other) {
   return c > o ? Vec3(contact * (o / c)) : contact;
 }
 
+// A hinged body turns about its axis through the pivot only: its angular acceleration is the loads'
+// moment about the axis (the hinge's reaction has none) over the inertia about it, and its centre
+// follows on its arm. (Clipped as a contact, the hinge's reaction, the weight's size at the arm's
+// length from the centre, was lost, and the strong coupling of the absorber diverged.)
+template <int Dim>
+Vec3 hinged_angular_acceleration(const RigidBody<Dim>& b, const Vec3& gravity) {
+  const Vec3& a = b.input.hinge_axis;
+  const Vec3 r = b.state.position - b.input.hinge_pivot;
+  const Eigen::Matrix3d I_pivot = world_inertia(b) + b.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
+  const Vec3 moment = fluid_torque(b) + r.cross(b.force + b.mass * gravity) + b.joint_torque;
+  return a * (a.dot(moment) / a.dot(I_pivot * a));
+}
+
 template <int Dim>
 Vec3 predicted_acceleration(const RigidBody<Dim>& b, const Vec3& gravity) {
-  if (b.held) return Vec3::Zero();
+  if (b.held || b.input.fixed) return Vec3::Zero();
+  if (b.input.hinge) {
+    const Vec3 r = b.state.position - b.input.hinge_pivot;
+    const Vec3& w = b.state.angular_velocity;
+    return hinged_angular_acceleration(b, gravity).cross(r) + w.cross(w.cross(r));
+  }
   const Vec3 loads = b.force + b.mass * gravity;
   return (loads + held(b.contact_force, loads)) / b.mass;
 }
 
 template <int Dim>
-Vec3 predicted_angular_acceleration(const RigidBody<Dim>& b) {
-  if (b.held) return Vec3::Zero();
+Vec3 predicted_angular_acceleration(const RigidBody<Dim>& b, const Vec3& gravity) {
+  if (b.held || b.input.fixed) return Vec3::Zero();
+  if (b.input.hinge) return hinged_angular_acceleration(b, gravity);
   const Vec3 t = fluid_torque(b);
   const Vec3 total = t + held(b.contact_torque, t) + b.joint_torque;  // the hinge's spring is a known load
   if (Dim == 2) return Vec3(0, 0, total.z() / b.inertia.z());
@@ -334,7 +353,7 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
     // as an acceleration of the wall it pushed the water off the body (a circle landing at 0.6 m/s was
     // thrown back up at 2.5 m/s). A resting contact holds at most the other loads.
     body.acceleration = predicted_acceleration(body, gravity_);
-    body.angular_acceleration = predicted_angular_acceleration(body);
+    body.angular_acceleration = predicted_angular_acceleration(body, gravity_);
   }
 }
 
@@ -441,7 +460,7 @@ double RigidBodies<Dim>::relax(Particles<Dim>& p) {
   residual_.resize(6 * nb);
   for (std::size_t b = 0; b < nb; ++b) {
     auto& body = bodies_[b];
-    const Vec3 a = predicted_acceleration(body, gravity_), alpha = predicted_angular_acceleration(body);
+    const Vec3 a = predicted_acceleration(body, gravity_), alpha = predicted_angular_acceleration(body, gravity_);
     const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
     for (int k = 0; k < 3; ++k) {
       const bool iterated = body.strong && !body.held;

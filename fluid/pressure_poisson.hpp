@@ -60,6 +60,9 @@ class PressurePoisson {
 
  private:
   void pin_floating_components(const Particles<Dim>& p);
+  bool is_container_row(const Particles<Dim>& p, std::size_t i) const {
+    return p.kind[i] == ParticleKind::body && static_cast<std::size_t>(p.body[i]) < container_.size() && container_[p.body[i]];
+  }
 
   SystemMatrix A_;
   std::vector<double> b_, x_;

@@ -10,10 +10,14 @@ fluid:
   model: isph
   spacing: 0.0011                # 22 mm is a whole number of spacings deep (the paper's: 0.5 mm)
   viscosity: 1.0e-6
-  wcsph: { sound_speed: 10 }     # ten times the container's largest speed (0.45 m/s) and the bores'
+  wcsph:                         # used under --set fluid.model=wcsph
+    sound_speed: 10              # ten times the container's largest speed (0.45 m/s) and the bores'
+    density_diffusion: antuono   # without it (and the viscosity) the shoreline on the tilted floor blew up
+    artificial_viscosity: 0.02
 gravity: [0, -9.81]
-time: { end: 31, max_dt: 0.001 }
-tank: { origin: [-0.5, 0.55], size: [1.0, 0.35], walls: [] }   # the space the container swings through
+time: { end: 21, max_dt: 0.001 }   # 1 s held, 20 s swinging
+tank: { origin: [-0.5, 0.45], size: [1.0, 0.45], walls: [bottom] }   # the space the container swings
+                                 # through; the floor (the lab's) catches water that splashes out
 water:
   - container: { body: absorber, depth: 0.022 }
 bodies:

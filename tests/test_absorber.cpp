@@ -241,3 +241,37 @@ TEST_CASE("container, structure, stop and container water keys are validated wit
                                   "joint: { kind: fixed } }\n", "c.yaml");
   CHECK(to_yaml(load_scene_text(to_yaml(s), "again.yaml")) == to_yaml(s));
 }
+
+// The same container in 3D: its volume is the outer box's less the cavity's, its centre of mass is
+// the walls' (below the middle: the floor), and upright it holds its depth of water, inside it.
+TEST_CASE("a 3D container: volume, centre of mass, and the water it holds", "[absorber][bodies]") {
+  Simulation<3> sim(load_scene_text(R"(name: box3
+dimension: 3
+fluid: { model: isph, spacing: 0.01 }
+gravity: [0, 0, -9.81]
+time: { end: 0.01 }
+tank: { size: [0.6, 0.4, 0.4], walls: [] }
+water:
+  - container: { body: tub, depth: 0.03 }
+bodies:
+  - { name: tub, shape: { container: { inner: [0.2, 0.1, 0.1], wall: 0.03 } }, density: 1000, position: [0.3, 0.2, 0.2] }
+)", "box3.yaml"));
+  const auto& b = sim.bodies()->bodies()[0];
+  const double outer = 0.26 * 0.16 * 0.13, cavity = 0.2 * 0.1 * 0.1;
+  CHECK(b.volume == Approx(outer - cavity).epsilon(1e-12));
+  CHECK(b.mass == Approx(1000 * (outer - cavity)).epsilon(1e-12));
+  // centre of mass above the inner floor (z = 0 of the shape): the outer box's minus the cavity's
+  const double z = (outer * (0.13 / 2 - 0.03) - cavity * 0.05) / (outer - cavity);
+  CHECK(b.state.position.z() == Approx(0.2 + z).epsilon(1e-12));
+  CHECK(b.state.position.x() == Approx(0.3).epsilon(1e-12));
+  std::size_t water = 0, outside = 0;
+  const auto& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != ParticleKind::water) continue;
+    ++water;
+    const Vec<3>& x = p.position[i];
+    outside += std::abs(x.x() - 0.3) > 0.1 || std::abs(x.y() - 0.2) > 0.05 || x.z() < 0.2 || x.z() > 0.23;
+  }
+  CHECK(water == 20 * 10 * 3);
+  CHECK(outside == 0);
+}
