@@ -10,6 +10,8 @@ fluid:
   model: isph
   spacing: 0.0011                # 22 mm is a whole number of spacings deep (the paper's: 0.5 mm)
   viscosity: 1.0e-6
+  turbulence: smagorinsky        # isph: the breaking bore sprayed particles out at metres per second
+                                 #   without it (the 5.5 mm run stopped 2.4 s after the release)
   wcsph:                         # used under --set fluid.model=wcsph
     sound_speed: 10              # ten times the container's largest speed (0.45 m/s) and the bores'
     density_diffusion: antuono   # without it (and the viscosity) the shoreline on the tilted floor blew up

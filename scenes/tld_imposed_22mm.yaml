@@ -11,6 +11,8 @@ fluid:
   model: isph
   spacing: 0.0011                # 22 mm is a whole number of spacings deep (the paper's: 0.5 mm)
   viscosity: 1.0e-6
+  turbulence: smagorinsky        # isph: the breaking bore sprayed particles out at metres per second
+                                 #   without it (the 5.5 mm run stopped 2.4 s after the release)
   wcsph:                         # used under --set fluid.model=wcsph
     sound_speed: 10
     density_diffusion: antuono

@@ -160,7 +160,7 @@ TEST_CASE("water stands level in a tilted container", "[absorber][bodies]") {
 // At 16 degrees with 5.5 mm of water the spring's torque (20.3 N m) beats the structure's weight's
 // (16.5 N m) and the water's (about 1.3 N m): released, the container swings back, anticlockwise.
 TEST_CASE("a stop holds the container until it lets go", "[absorber][bodies]") {
-  Simulation<2> sim(load_scene(FLOTSAM_SOURCE_DIR "/scenes/tld_fsi_5.5mm.yaml",
+  Simulation<2> sim(load_scene(FLOTSAM_SOURCE_DIR "/scenes/tld_fsi_5_5mm.yaml",
                                {"bodies.0.held_until=0.05", "time.end=0.1", "output.file="}));
   const auto& b = sim.bodies()->bodies()[0];
   const Vec3 start = b.state.position;

@@ -2,7 +2,7 @@
 """A body's angle history, as seed 001 reports its sloshing absorber: the peaks, the damping ratio of each
 full cycle ending at a peak (logarithmic decrement), the frequency and the settling time.
 
-usage: angle_decay.py RUN.h5 [--body NAME] [--axis x|y|z] [--settle DEG] [--release S] [--plot OUT.png]
+usage: angle_decay.py RUN.h5 [RUN2.h5 ...] [--label L ...] [--body NAME] [--axis x|y|z] [--settle DEG] [--release S] [--until S] [--plot OUT.png]
        angle_decay.py --self-test
 
 The angle is the body's turn about the axis (default z, the 2D bodies' axis), from
@@ -68,33 +68,20 @@ def self_test():
     return 0 if ok else 1
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("run", nargs="?")
-    ap.add_argument("--body")
-    ap.add_argument("--axis", default="z", choices=["x", "y", "z"])
-    ap.add_argument("--settle", type=float, help="settled once |angle| stays below this (deg)")
-    ap.add_argument("--release", type=float, help="analyse from this time (s); default: the body's held_until")
-    ap.add_argument("--plot")
-    ap.add_argument("--self-test", action="store_true")
-    a = ap.parse_args()
-    if a.self_test:
-        return self_test()
-    if not a.run:
-        ap.error("give a run, or --self-test")
+def load(run, body, axis, release):
+    """The body's name, times from its release, and angles (deg) of one run."""
     import h5py
 
-    with h5py.File(a.run, "r") as f:
+    with h5py.File(run, "r") as f:
         names = list(f["bodies"].keys()) if "bodies" in f else []
         if not names:
-            sys.exit(f"{a.run}: no /bodies in this run")
-        name = a.body or names[0]
+            sys.exit(f"{run}: no /bodies in this run")
+        name = body or names[0]
         if name not in names:
-            sys.exit(f"{a.run}: no body '{name}'; it has {', '.join(names)}")
+            sys.exit(f"{run}: no body '{name}'; it has {', '.join(names)}")
         g = f["bodies"][name]
         t = g["time"][:]
-        angle = np.degrees(turn_about(g["orientation"][:], a.axis))
-        release = a.release
+        angle = np.degrees(turn_about(g["orientation"][:], axis))
         if release is None:
             import yaml
 
@@ -102,15 +89,44 @@ def main():
             held = [b.get("held_until", 0) for b in scene.get("bodies", []) if b.get("name") == name]
             release = float(held[0]) if held else 0.0
     keep = t >= release - 1e-9
-    t, angle = t[keep] - release, angle[keep]
-    peaks, zetas, omega, settling, limit = analyse(t, angle, a.settle)
-    print(f"{a.run}: body '{name}', turn about {a.axis}; {len(peaks)} peaks"
-          + (f"; times from its release at {release:g} s" if release > 0 else ""))
-    for (tp, ap_), z in zip(peaks, [None, None] + [z for _, z in zetas]):
-        print(f"  peak at {tp:8.3f} s: {ap_:+8.3f} deg" + (f"   zeta of the cycle ending here {z:.4f}" if z is not None else ""))
-    if omega:
-        print(f"damped frequency {omega:.4f} rad/s ({omega / (2 * math.pi):.4f} Hz, period {2 * math.pi / omega:.3f} s)")
-    print(f"settling time {settling:.3f} s (|angle| below {limit:.3g} deg from then on, to the end of the run at {t[-1]:.3f} s)")
+    return name, t[keep] - release, angle[keep], release
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="*", help="one run, or several to plot together")
+    ap.add_argument("--body")
+    ap.add_argument("--axis", default="z", choices=["x", "y", "z"])
+    ap.add_argument("--settle", type=float, help="settled once |angle| stays below this (deg)")
+    ap.add_argument("--release", type=float, help="analyse from this time (s); default: the body's held_until")
+    ap.add_argument("--until", type=float, help="analyse and plot up to this time from the release (s)")
+    ap.add_argument("--label", action="append", help="the plot's label of each run, in order (default: file names)")
+    ap.add_argument("--plot")
+    ap.add_argument("--self-test", action="store_true")
+    a = ap.parse_args()
+    if a.self_test:
+        return self_test()
+    if not a.runs:
+        ap.error("give a run, or --self-test")
+    curves = []
+    for k, run in enumerate(a.runs):
+        name, t, angle, release = load(run, a.body, a.axis, a.release)
+        if a.until is not None:
+            t, angle = t[t <= a.until + 1e-9], angle[t <= a.until + 1e-9]
+        peaks, zetas, omega, settling, limit = analyse(t, angle, a.settle)
+        print(f"{run}: body '{name}', turn about {a.axis}; {len(peaks)} peaks"
+              + (f"; times from its release at {release:g} s" if release > 0 else ""))
+        for (tp, ap_), z in zip(peaks, [None, None] + [z for _, z in zetas]):
+            print(f"  peak at {tp:8.3f} s: {ap_:+8.3f} deg" + (f"   zeta of the cycle ending here {z:.4f}" if z is not None else ""))
+        if omega:
+            print(f"damped frequency {omega:.4f} rad/s ({omega / (2 * math.pi):.4f} Hz, period {2 * math.pi / omega:.3f} s)")
+        if np.abs(angle[-1]) > limit or settling > t[-1] - 1.0:
+            print(f"not settled by the end of the run at {t[-1]:.3f} s (|angle| {abs(angle[-1]):.3g} deg there; "
+                  f"settled means below {limit:.3g} deg from then on)")
+        else:
+            print(f"settling time {settling:.3f} s (|angle| below {limit:.3g} deg from then on, to the end of the run at {t[-1]:.3f} s)")
+        label = a.label[k] if a.label and k < len(a.label) else run.rsplit("/", 1)[-1]
+        curves.append((label, t, angle, peaks, zetas, settling))
     if a.plot:
         import matplotlib
 
@@ -118,14 +134,18 @@ def main():
         import matplotlib.pyplot as plt
 
         fig, ax = plt.subplots(figsize=(9, 3.5))
-        ax.plot(t, angle, lw=1)
-        for tp, z in zetas:
-            pk = [p for p in peaks if p[0] == tp][0][1]
-            ax.annotate(f"{z:.3f}", (tp, pk), textcoords="offset points", xytext=(0, 6 if pk > 0 else -12),
-                        ha="center", fontsize=7)
-        ax.axvline(settling, color="0.5", ls="--", lw=0.8)
-        ax.set_xlabel("time (s)")
-        ax.set_ylabel(f"{name}: angle (deg)")
+        for label, t, angle, peaks, zetas, settling in curves:
+            ax.plot(t, angle, lw=1, label=label)
+            if len(curves) == 1:  # the damping ratio of each cycle above its peak, as seed 001's Fig. 3
+                for tp, z in zetas:
+                    pk = [p for p in peaks if p[0] == tp][0][1]
+                    ax.annotate(f"{z:.3f}", (tp, pk), textcoords="offset points", xytext=(0, 6 if pk > 0 else -12),
+                                ha="center", fontsize=7)
+                ax.axvline(settling, color="0.5", ls="--", lw=0.8)
+        if len(curves) > 1:
+            ax.legend(fontsize=8)
+        ax.set_xlabel("time from the release (s)")
+        ax.set_ylabel("angle (deg)")
         ax.grid(alpha=0.3)
         fig.tight_layout()
         fig.savefig(a.plot, dpi=110)

@@ -3,19 +3,21 @@
 # container; a stop holds it at 16 degrees while the water settles, as in the experiment, then releases
 # it. The water's pressure on the container's walls is the control force; Bullet integrates the hinge.
 # Times in tools/angle_decay.py are from the release. Under WCSPH: --set fluid.model=wcsph.
-name: tld_fsi_5.5mm
+name: tld_fsi_5_5mm
 dimension: 2
 depth: 0.23                      # the container's width (m)
 fluid:
   model: isph
   spacing: 0.0011                # 5.5 mm is a whole number of spacings deep (the paper's: 0.5 mm)
   viscosity: 1.0e-6
+  turbulence: smagorinsky        # isph: the breaking bore sprayed particles out at metres per second
+                                 #   without it (the 5.5 mm run stopped 2.4 s after the release)
   wcsph:                         # used under --set fluid.model=wcsph
     sound_speed: 10              # ten times the container's largest speed (0.45 m/s) and the bores'
     density_diffusion: antuono   # without it (and the viscosity) the shoreline on the tilted floor blew up
     artificial_viscosity: 0.02
 gravity: [0, -9.81]
-time: { end: 21, max_dt: 0.001 }   # 1 s held, 20 s swinging
+time: { end: 41, max_dt: 0.001 }   # 1 s held, 40 s swinging
 tank: { origin: [-0.5, 0.45], size: [1.0, 0.45], walls: [bottom] }   # the space the container swings
                                  # through; the floor (the lab's) catches water that splashes out
 water:
@@ -29,4 +31,4 @@ bodies:
     orientation: -0.27925268     # 16 degrees clockwise
     held_until: 1.0              # the stop: the water settles first
     joint: { kind: hinge, pivot: [0, 0], stiffness: 72.825, damping: 0.19227 }
-output: { file: tld_fsi_5.5mm.h5, every: 0.02 }
+output: { file: tld_fsi_5_5mm.h5, every: 0.02 }
