@@ -18,7 +18,7 @@ fluid:
     density_diffusion: antuono
     artificial_viscosity: 0.02
 gravity: [0, -9.81]
-time: { end: 21, max_dt: 0.001 }
+time: { end: 21, max_dt: 0.0005 }   # with 1e-3 s the thin layer blew up in one step at 16.4 s
 tank:
   origin: [-0.16995, 0.6733]
   size: [0.3399, 0.142]
