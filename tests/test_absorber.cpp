@@ -70,8 +70,9 @@ TEST_CASE("a container with a structure has the structure's mass, centre and ine
 // released from 1 degree, the damped oscillator of its linear constants within 1 % in frequency and in the
 // damping ratio of every cycle (issue 6); released from the paper's 16 degrees, the swing of the nonlinear
 // equation (RK4), peaks within 1 %.
-// Measured (spacing 0.0033 m): 1 degree, 12 s: frequency -0.03 %, damping ratio per cycle within 0.6 %;
-// 16 degrees, 22 s: frequency +0.01 %, peaks within 0.03 degrees.
+// Measured (spacing 0.0033 m): 1 degree, 12 s: frequency +0.02 % of the linear oscillator's, damping
+// ratio per cycle within 0.04 %; 16 degrees, 22 s: frequency +0.009 % of the nonlinear equation's, peaks
+// within 0.001 % of the release angle.
 TEST_CASE("the absorber's empty structure is the damped inverted pendulum of its constants", "[absorber][joints][validation]") {
   const Scene base = empty_structure(0.0, 1.0);
   const auto& joint = base.bodies[0].joint;
