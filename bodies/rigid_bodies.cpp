@@ -463,9 +463,8 @@ double RigidBodies<Dim>::relax(Particles<Dim>& p) {
     const Vec3 a = predicted_acceleration(body, gravity_), alpha = predicted_angular_acceleration(body, gravity_);
     const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
     for (int k = 0; k < 3; ++k) {
-      const bool iterated = body.strong && !body.held;
-      residual_[6 * b + k] = iterated ? a[k] - body.acceleration[k] : 0.0;
-      residual_[6 * b + 3 + k] = iterated ? (alpha[k] - body.angular_acceleration[k]) * gyration : 0.0;
+      residual_[6 * b + k] = body.strong ? a[k] - body.acceleration[k] : 0.0;  // a held body's: 0 - 0
+      residual_[6 * b + 3 + k] = body.strong ? (alpha[k] - body.angular_acceleration[k]) * gyration : 0.0;
     }
   }
   // Aitken's dynamic relaxation (Kuttler & Wall 2008) of the fixed point a = A(a)
@@ -482,7 +481,7 @@ double RigidBodies<Dim>::relax(Particles<Dim>& p) {
   double largest = 0;
   for (std::size_t b = 0; b < nb; ++b) {
     auto& body = bodies_[b];
-    if (!body.strong || body.held) continue;
+    if (!body.strong) continue;
     const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
     for (int k = 0; k < 3; ++k) {
       largest = std::max({largest, std::abs(residual_[6 * b + k]), std::abs(residual_[6 * b + 3 + k])});

@@ -204,19 +204,18 @@ std::unique_ptr<btCollisionShape> BodyShape<Dim>::bullet_shape(double depth, dou
   const double hz = Dim == 2 ? 0.5 * depth : 0;
   const auto bt3 = [&](const Vec<Dim>& v, double z) { return btVector3(v[0], v[1], Dim == 2 ? z : v[Dim - 1]); };
   if (kind == ShapeKind::container || (kind != ShapeKind::mesh && centre_of_mass.norm() > 0)) {
-    // Children placed in the body frame; the compound owns them (deleted with it, below).
+    // Children placed in the body frame (the shape's frame less the centre of mass); the compound owns them.
     auto compound = std::make_unique<OwnedCompound>();
-    std::vector<std::pair<Vec<Dim>, Vec<Dim>>> pieces;
-    if (kind == ShapeKind::container) pieces = container_boxes();
-    if (kind != ShapeKind::container) {
+    if (kind == ShapeKind::container) {
+      for (const auto& [c, h] : container_boxes()) {
+        auto box = std::make_unique<btBoxShape>(bt3(h, hz));
+        box->setMargin(margin);
+        compound->add(std::move(box), bt3(Vec<Dim>(c - centre_of_mass), 0.0));
+      }
+    } else {
       BodyShape centred = *this;
       centred.centre_of_mass = Vec<Dim>::Zero();
-      compound->add(centred.bullet_shape(depth, margin), btVector3(-centre_of_mass[0], -centre_of_mass[1], Dim == 2 ? 0 : -centre_of_mass[Dim - 1]));
-    }
-    for (const auto& [c, h] : pieces) {
-      auto box = std::make_unique<btBoxShape>(bt3(h, hz));
-      box->setMargin(margin);
-      compound->add(std::move(box), bt3(Vec<Dim>(c - centre_of_mass), 0.0));
+      compound->add(centred.bullet_shape(depth, margin), bt3(Vec<Dim>(-centre_of_mass), 0.0));
     }
     compound->setMargin(margin);
     return compound;

@@ -49,6 +49,8 @@ Simulation<Dim>::Simulation(const Scene& scene)
     : scene_(scene), kernel_(kernel_type(scene.fluid.kernel), scene.fluid.smoothing_ratio * scene.fluid.spacing) {
   const double dx = scene.fluid.spacing;
   const double rho0 = scene.fluid.density;
+  const Vec<Dim> g = to_vec<Dim>(scene.gravity);
+  up_ = g.norm() > 0 ? Vec<Dim>(-g / g.norm()) : Vec<Dim>(Vec<Dim>::Unit(Dim - 1));
 
   Tank<Dim> tank;
   tank.origin = to_vec<Dim>(scene.tank.origin);
@@ -107,16 +109,14 @@ Simulation<Dim>::Simulation(const Scene& scene)
     }
     std::vector<bool> walls(2 * Dim);
     for (int w = 0; w < 2 * Dim; ++w) walls[w] = tank.wall[w];
-    bodies_ = std::make_unique<RigidBodies<Dim>>(inputs, to_vec<Dim>(scene.gravity), scene.depth, dx, tank.origin,
+    bodies_ = std::make_unique<RigidBodies<Dim>>(inputs, g, scene.depth, dx, tank.origin,
                                                  tank.size, walls, scene.tank.motion.kind != "none");
     bodies_->add_particles(particles_, kernel_.support());
     // water standing in containers, added after the bodies' particles took their room
-    const Vec<Dim> g = to_vec<Dim>(scene.gravity);
-    const Vec<Dim> up = g.norm() > 0 ? Vec<Dim>(-g / g.norm()) : Vec<Dim>(Vec<Dim>::Unit(Dim - 1));
     for (const auto& w : scene.water)
       if (!w.container.empty()) {
         const auto at = std::find_if(scene.bodies.begin(), scene.bodies.end(), [&](const auto& b) { return b.name == w.container; });
-        bodies_->fill_container(particles_, static_cast<std::size_t>(at - scene.bodies.begin()), w.depth, up);
+        bodies_->fill_container(particles_, static_cast<std::size_t>(at - scene.bodies.begin()), w.depth, up_);
       }
   }
   if (tank_motion_.moves()) {
@@ -148,8 +148,6 @@ Simulation<Dim>::Simulation(const Scene& scene)
     domain_hi_[d] = tank.origin[d] + tank.size[d] + (tank.wall[2 * d + 1] ? pad : open);
   }
 
-  const Vec<Dim> g = to_vec<Dim>(scene.gravity);
-  up_ = g.norm() > 0 ? Vec<Dim>(-g / g.norm()) : Vec<Dim>(Vec<Dim>::Unit(Dim - 1));
   const double skin = scene.fluid.neighbour_skin * kernel_.h();
   const bool bullet = bodies_ && bodies_->has_bullet();
   if (scene.fluid.model == "wcsph") {

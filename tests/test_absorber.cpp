@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "scene.hpp"
+#include "scene_error.hpp"
 #include "simulation.hpp"
 
 using namespace flotsam;
@@ -195,14 +196,7 @@ bodies:
 TEST_CASE("container, structure, stop and container water keys are validated with file, line and key", "[absorber][scene]") {
   const std::string head = "name: c\ndimension: 2\nfluid: { model: isph, spacing: 0.002 }\ntime: { end: 0.1 }\n"
                            "tank: { size: [0.6, 0.5] }\n";
-  auto error_of = [&](const std::string& rest) {
-    try {
-      load_scene_text(head + rest, "c.yaml");
-    } catch (const SceneError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto error_of = [&](const std::string& rest) { return testing::scene_error(head + rest, "c.yaml"); };
   const std::string water = "water:\n  - container: { body: box, depth: 0.01 }\n";
   const std::string body = "bodies:\n  - { name: box, shape: { container: { inner: [0.2, 0.1], wall: 0.006 } }, mass: 1, position: [0.3, 0.2] }\n";
   CHECK(error_of(water + body).empty());
@@ -229,13 +223,10 @@ TEST_CASE("container, structure, stop and container water keys are validated wit
   // 3D: the structure's centre on one of the shape's axes
   const std::string head3 = "name: c\ndimension: 3\nfluid: { model: isph, spacing: 0.01 }\ntime: { end: 0.1 }\n"
                             "tank: { size: [0.6, 0.6, 0.5] }\nwater: []\nbodies:\n";
-  try {
-    load_scene_text(head3 + "  - { name: b, shape: { box: [0.1, 0.1, 0.1] }, mass: 1, position: [0.3, 0.3, 0.3], "
-                            "structure: { mass: 1, center_of_mass: [0.1, 0.1, 0] } }\n", "c3.yaml");
-    FAIL("accepted a structure off the shape's axes");
-  } catch (const SceneError& e) {
-    CHECK_THAT(std::string(e.what()), Catch::Contains("bodies[0].structure.center_of_mass: in 3D the structure's centre of mass must lie on one of the shape's axes"));
-  }
+  CHECK_THAT(testing::scene_error(head3 + "  - { name: b, shape: { box: [0.1, 0.1, 0.1] }, mass: 1, position: [0.3, 0.3, 0.3], "
+                                          "structure: { mass: 1, center_of_mass: [0.1, 0.1, 0] } }\n", "c3.yaml"),
+             Catch::Contains("c3.yaml:8:") &&
+                 Catch::Contains("bodies[0].structure.center_of_mass: in 3D the structure's centre of mass must lie on one of the shape's axes"));
   // the keys come back from the resolved scene
   const Scene s = load_scene_text(head + water + "bodies:\n  - { name: box, shape: { container: { inner: [0.2, 0.1], wall: 0.006 } }, mass: 1, "
                                   "position: [0.3, 0.2], held_until: 0.5, structure: { mass: 2, center_of_mass: [0, -0.1], inertia: 0.01 }, "

@@ -11,6 +11,7 @@
 
 #include "bullet_world.hpp"
 #include "scene.hpp"
+#include "scene_error.hpp"
 #include "shape.hpp"
 #include "rigid_body_cases.hpp"
 #include "simulation.hpp"
@@ -72,14 +73,7 @@ water:
   - box: { min: [0, 0], max: [0.5, 0.2] }
 bodies:
 )";
-  auto error_of = [&](const std::string& body) {
-    try {
-      load_scene_text(base + body, "scene.yaml");
-    } catch (const SceneError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto error_of = [&](const std::string& body) { return testing::scene_error(base + body, "scene.yaml"); };
   CHECK(error_of("  - { name: a, shape: { circle: 0.05 }, density: 500, position: [0.2, 0.2] }\n").empty());
   CHECK_THAT(error_of("  - { name: a, shape: { sphere: 0.05 }, density: 500, position: [0.2, 0.2] }\n"),
              Catch::Contains("scene.yaml:9:25: bodies[0].shape.sphere: unknown key (expected one of: rectangle, circle, container)"));

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "scene.hpp"
+#include "scene_error.hpp"
 #include "simulation.hpp"
 
 using namespace flotsam;
@@ -69,14 +70,7 @@ bodies:
 TEST_CASE("joint keys are validated with file, line and key", "[joints][scene]") {
   const std::string head = "name: j\ndimension: 2\nfluid: { model: isph, spacing: 0.01 }\ntime: { end: 0.1 }\n"
                            "tank: { size: [0.6, 0.5] }\nwater:\n  - box: { min: [0, 0], max: [0.6, 0.2] }\nbodies:\n";
-  auto error_of = [&](const std::string& body) {
-    try {
-      load_scene_text(head + body, "j.yaml");
-    } catch (const SceneError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto error_of = [&](const std::string& body) { return testing::scene_error(head + body, "j.yaml"); };
   CHECK_THAT(error_of("  - { name: b, shape: { circle: 0.03 }, density: 500, position: [0.3, 0.3], joint: { kind: weld } }\n"),
              Catch::Contains("j.yaml:9:") && Catch::Contains("bodies[0].joint.kind: expected one of: hinge"));
   CHECK_THAT(error_of("  - { name: b, shape: { circle: 0.03 }, density: 500, position: [0.3, 0.3], joint: { kind: hinge } }\n"),

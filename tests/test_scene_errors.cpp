@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "scene.hpp"
+#include "scene_error.hpp"
 
 using namespace flotsam;
 
@@ -22,12 +23,7 @@ water:
 )";
 
 std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
-  try {
-    load_scene_text(text, "scene.yaml", sets);
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
+  return testing::scene_error(text, "scene.yaml", sets);
 }
 
 std::string replace(std::string s, const std::string& from, const std::string& to) {

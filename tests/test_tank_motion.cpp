@@ -11,6 +11,7 @@
 
 #include "cubic_spline.hpp"
 #include "scene.hpp"
+#include "scene_error.hpp"
 #include "simulation.hpp"
 #include "tank_motion.hpp"
 
@@ -115,14 +116,7 @@ std::string with_motion(const std::string& motion) {
   return s;
 }
 
-std::string error_of(const std::string& text) {
-  try {
-    load_scene_text(text, "moving.yaml");
-  } catch (const SceneError& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string error_of(const std::string& text) { return testing::scene_error(text, "moving.yaml"); }
 }  // namespace
 
 TEST_CASE("a rotation read from a table turns the tank as the table says", "[tank_motion]") {
