@@ -39,11 +39,50 @@ int BulletWorld::add_static_box(const Vec3& centre, const Vec3& half, double fri
     body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
     body->setActivationState(DISABLE_DEACTIVATION);
   }
+  body->setUserIndex(-1 - static_cast<int>(statics_.size()));  // statics: -1 - index; bodies: their index
   world_->addRigidBody(body.get());
   shapes_.push_back(std::move(shape));
   motions_.push_back(std::move(motion));
   statics_.push_back(std::move(body));
   return static_cast<int>(statics_.size()) - 1;
+}
+
+int BulletWorld::add_obstacle(std::unique_ptr<btCollisionShape> shape, const RigidState& s, double friction,
+                              double restitution) {
+  const btQuaternion q(s.orientation.x(), s.orientation.y(), s.orientation.z(), s.orientation.w());
+  auto motion = std::make_unique<btDefaultMotionState>(btTransform(q, bt(s.position)));
+  btRigidBody::btRigidBodyConstructionInfo info(0.0, motion.get(), shape.get(), btVector3(0, 0, 0));
+  info.m_friction = friction;
+  info.m_restitution = restitution;
+  auto body = std::make_unique<btRigidBody>(info);
+  body->setUserIndex(-1 - static_cast<int>(statics_.size()));
+  world_->addRigidBody(body.get());
+  shapes_.push_back(std::move(shape));
+  motions_.push_back(std::move(motion));
+  statics_.push_back(std::move(body));
+  return static_cast<int>(statics_.size()) - 1;
+}
+
+void BulletWorld::contact_forces(int obstacle, double dt, std::vector<Vec3>& by_body) const {
+  by_body.assign(bodies_.size(), Vec3::Zero());
+  const int tag = -1 - obstacle;
+  const int n = dispatcher_->getNumManifolds();
+  for (int m = 0; m < n; ++m) {
+    const btPersistentManifold* pm = dispatcher_->getManifoldByIndexInternal(m);
+    const int a = pm->getBody0()->getUserIndex(), b = pm->getBody1()->getUserIndex();
+    if (a != tag && b != tag) continue;
+    const int other = a == tag ? b : a;
+    if (other < 0) continue;  // another static object
+    // The solver pushes body 0 along the normal on body 1 with the normal impulse and along the lateral
+    // directions with the friction impulses; body 1 takes the opposite.
+    btVector3 impulse(0, 0, 0);
+    for (int c = 0; c < pm->getNumContacts(); ++c) {
+      const btManifoldPoint& pt = pm->getContactPoint(c);
+      impulse += pt.m_normalWorldOnB * pt.m_appliedImpulse + pt.m_lateralFrictionDir1 * pt.m_appliedImpulseLateral1 +
+                 pt.m_lateralFrictionDir2 * pt.m_appliedImpulseLateral2;
+    }
+    by_body[other] += (a == tag ? 1.0 : -1.0) * eig(impulse) / dt;
+  }
 }
 
 void BulletWorld::set_wall_pose(int wall, const Vec3& centre, const Quaternion& q, bool teleport) {
@@ -74,6 +113,7 @@ int BulletWorld::add_body(std::unique_ptr<btCollisionShape> shape, double mass, 
   info.m_angularDamping = 0;
   auto body = std::make_unique<btRigidBody>(info);
   body->setActivationState(DISABLE_DEACTIVATION);
+  body->setUserIndex(static_cast<int>(bodies_.size()));
   body->setLinearVelocity(bt(s.velocity));
   body->setAngularVelocity(bt(s.angular_velocity));
   if (planar_) {  // 2D: in the x-y plane, turning about z only

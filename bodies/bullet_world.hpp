@@ -39,6 +39,13 @@ class BulletWorld {
   // velocity from the change of pose over the step). Returns the wall's index.
   int add_static_box(const Vec3& centre, const Vec3& half, double friction, double restitution, bool kinematic = false);
   void set_wall_pose(int wall, const Vec3& centre, const Quaternion& orientation, bool teleport = false);
+  // A fixed obstacle of any shape, standing at `pose` (velocities ignored). Returns its index among the
+  // static objects (as add_static_box's). The shape is owned by the world from here on.
+  int add_obstacle(std::unique_ptr<btCollisionShape> shape, const RigidState& pose, double friction, double restitution);
+  // The force the bodies' contacts put on static object `obstacle` over the last step of dt, per body
+  // (by_body[k]: body k's, resized to the bodies' count): the solver's normal and friction impulses
+  // over dt.
+  void contact_forces(int obstacle, double dt, std::vector<Vec3>& by_body) const;
   // Returns the body's index. The shape is owned by the world from here on.
   int add_body(std::unique_ptr<btCollisionShape> shape, double mass, const Vec3& inertia, const RigidState& start,
                double friction, double restitution);

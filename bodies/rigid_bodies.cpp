@@ -41,10 +41,18 @@ Vec3 fluid_torque(const RigidBody<Dim>& b) {
   return b.torque - w.cross(world_inertia(b) * w);
 }
 
-// A contact load clipped to the size of the loads it holds: at rest it balances them exactly.
+// What a contact is expected to hold over the step: along the direction it pushed in the last step,
+// whatever of the other loads presses into it, and nothing that pulls away from it (a contact does
+// not hold a body down). At rest it balances the loads exactly; an impact's impulse is not carried
+// into the next step. (Carrying the last step's contact, clipped to the loads' size, let a pressure
+// spike that pressed a plank onto the floor accelerate it at 1400 m/s^2 into the floor in the
+// prediction, and the strong coupling did not converge.)
 Vec3 held(const Vec3& contact, const Vec3& other) {
-  const double c = contact.norm(), o = other.norm();
-  return c > o ? Vec3(contact * (o / c)) : contact;
+  // Bullet's integration leaves a free body a contact of round-off size, whose direction means nothing
+  const double c = contact.norm();
+  if (c <= 1e-6 * other.norm()) return Vec3::Zero();
+  const Vec3 n = contact / c;
+  return n * std::max(0.0, -other.dot(n));
 }
 
 // A hinged body turns about its axis through the pivot only: its angular acceleration is the loads'
@@ -62,7 +70,7 @@ Vec3 hinged_angular_acceleration(const RigidBody<Dim>& b, const Vec3& gravity) {
 
 template <int Dim>
 Vec3 predicted_acceleration(const RigidBody<Dim>& b, const Vec3& gravity) {
-  if (b.held || b.input.fixed) return Vec3::Zero();
+  if (b.held || b.input.fixed || b.input.obstacle) return Vec3::Zero();
   if (b.input.hinge) {
     const Vec3 r = b.state.position - b.input.hinge_pivot;
     const Vec3& w = b.state.angular_velocity;
@@ -74,7 +82,7 @@ Vec3 predicted_acceleration(const RigidBody<Dim>& b, const Vec3& gravity) {
 
 template <int Dim>
 Vec3 predicted_angular_acceleration(const RigidBody<Dim>& b, const Vec3& gravity) {
-  if (b.held || b.input.fixed) return Vec3::Zero();
+  if (b.held || b.input.fixed || b.input.obstacle) return Vec3::Zero();
   if (b.input.hinge) return hinged_angular_acceleration(b, gravity);
   const Vec3 t = fluid_torque(b);
   const Vec3 total = t + held(b.contact_torque, t) + b.joint_torque;  // the hinge's spring is a known load
@@ -175,6 +183,9 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
       b.shape_axes = Quaternion(axes);
       b.state.position = in.position + in.orientation * mp.centroid;
       b.state.orientation = (in.orientation * b.shape_axes).normalized();
+    } else if (in.obstacle) {  // no mass: placed by its shape's centre
+      b.shape = BodyShape<Dim>::from_scene(in.shape_name, in.size);
+      b.volume = b.shape.volume(depth);
     } else {
       b.shape = BodyShape<Dim>::from_scene(in.shape_name, in.size);
       b.volume = b.shape.volume(depth);
@@ -187,7 +198,11 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
     b.passive = in.coupling == "koshizuka-oka";
     b.strong = in.coupling == "bullet";
     b.held = in.held_until > 0;
-    if (!b.passive) {
+    if (in.obstacle) {
+      b.strong = false;
+      b.bullet = world_->add_obstacle(b.shape.bullet_shape(depth, margin), b.state, in.friction, in.restitution);
+    } else if (!b.passive) {
+      of_bullet_.push_back(bodies_.size());
       b.bullet = world_->add_body(b.shape.bullet_shape(depth, margin), b.mass, b.inertia, b.state, in.friction, in.restitution);
       if (in.hinge) {  // the pivot and axis in the body's frame
         const Quaternion qi = b.state.orientation.conjugate();
@@ -323,7 +338,7 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
   if (!world_) return;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     auto& body = bodies_[b];
-    if (body.passive) continue;
+    if (body.passive || body.input.obstacle) continue;
     previous_[b] = body.state;
     body.held = end_time - dt < body.input.held_until - 1e-12 * dt;  // released in the step that passes it
     body.joint_torque = Vec3::Zero();
@@ -341,6 +356,16 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     auto& body = bodies_[b];
     if (body.passive) continue;
+    if (body.input.obstacle) {  // what the bodies' contacts put on it
+      world_->contact_forces(body.bullet, dt, scratch_contacts_);
+      body.contact_by_body.assign(bodies_.size(), Vec3::Zero());
+      body.contact_force = Vec3::Zero();
+      for (std::size_t k = 0; k < scratch_contacts_.size(); ++k) {
+        body.contact_by_body[of_bullet_[k]] = scratch_contacts_[k];
+        body.contact_force += scratch_contacts_[k];
+      }
+      continue;
+    }
     if (body.held) world_->set_state(body.bullet, previous_[b]);  // the stop holds it: back where it was
     body.state = world_->state(body.bullet);
     body.acceleration = (body.state.velocity - previous_[b].velocity) / dt;
@@ -456,41 +481,52 @@ void RigidBodies<Dim>::start_iterations() {
 
 template <int Dim>
 double RigidBodies<Dim>::relax(Particles<Dim>& p) {
+  // The unknowns, stacked per body: (a, alpha * gyration), all in m/s^2; zero for bodies that are not
+  // strongly coupled (their trial and predicted accelerations are both what they are).
   const std::size_t nb = bodies_.size();
-  residual_.resize(6 * nb);
+  trial_.setZero(6 * nb), residual_.setZero(6 * nb);
+  double largest = 0;
   for (std::size_t b = 0; b < nb; ++b) {
-    auto& body = bodies_[b];
+    const auto& body = bodies_[b];
+    if (!body.strong) continue;
     const Vec3 a = predicted_acceleration(body, gravity_), alpha = predicted_angular_acceleration(body, gravity_);
     const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
-    for (int k = 0; k < 3; ++k) {
-      residual_[6 * b + k] = body.strong ? a[k] - body.acceleration[k] : 0.0;  // a held body's: 0 - 0
-      residual_[6 * b + 3 + k] = body.strong ? (alpha[k] - body.angular_acceleration[k]) * gyration : 0.0;
-    }
+    trial_.segment<3>(6 * b) = body.acceleration, trial_.segment<3>(6 * b + 3) = body.angular_acceleration * gyration;
+    residual_.segment<3>(6 * b) = a - body.acceleration;
+    residual_.segment<3>(6 * b + 3) = (alpha - body.angular_acceleration) * gyration;
+    const double r = residual_.segment<6>(6 * b).cwiseAbs().maxCoeff();
+    if (r > largest) largest = r, worst_ = b;
   }
+  if (iteration_ == 0 || largest < best_residual_) best_residual_ = largest, best_trial_ = trial_;
   // Aitken's dynamic relaxation (Kuttler & Wall 2008) of the fixed point a = A(a)
   if (iteration_ > 0) {
-    double num = 0, den = 0;
-    for (std::size_t k = 0; k < residual_.size(); ++k) {
-      const double d = residual_[k] - last_residual_[k];
-      num += last_residual_[k] * d, den += d * d;
-    }
-    if (den > 0) omega_ = std::clamp(-omega_ * num / den, -2.0, 2.0);
+    const Eigen::VectorXd d = residual_ - last_residual_;
+    if (d.squaredNorm() > 0) omega_ = std::clamp(-omega_ * last_residual_.dot(d) / d.squaredNorm(), -2.0, 2.0);
   }
   last_residual_ = residual_;
   ++iteration_;
-  double largest = 0;
-  for (std::size_t b = 0; b < nb; ++b) {
+  trial_ += omega_ * residual_;
+  give_trial(p);
+  return largest;
+}
+
+template <int Dim>
+double RigidBodies<Dim>::restore_best(Particles<Dim>& p) {
+  trial_ = best_trial_;
+  give_trial(p);
+  return best_residual_;
+}
+
+template <int Dim>
+void RigidBodies<Dim>::give_trial(Particles<Dim>& p) {
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
     auto& body = bodies_[b];
     if (!body.strong) continue;
     const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
-    for (int k = 0; k < 3; ++k) {
-      largest = std::max({largest, std::abs(residual_[6 * b + k]), std::abs(residual_[6 * b + 3 + k])});
-      body.acceleration[k] += omega_ * residual_[6 * b + k];
-      body.angular_acceleration[k] += omega_ * residual_[6 * b + 3 + k] / gyration;
-    }
+    body.acceleration = trial_.segment<3>(6 * b);
+    body.angular_acceleration = trial_.segment<3>(6 * b + 3) / gyration;
   }
   set_particle_accelerations(p);
-  return largest;
 }
 
 template <int Dim>

@@ -38,6 +38,9 @@ struct RigidBodyInput {
   double structure_mass = 0;
   Vec3 structure_centre = Vec3::Zero(), structure_inertia = Vec3::Zero();
   double held_until = 0;  // s: held where it starts until then (a stop block), its water settling
+  // A fixed obstacle: a static Bullet shape and a wall of particles from one geometry; its wrench is
+  // the water's force on it, its contact forces the bodies' (no mass, no motion).
+  bool obstacle = false;
 };
 
 template <int Dim>
@@ -55,12 +58,13 @@ struct RigidBody {
   Vec3 contact_force = Vec3::Zero();                 // what Bullet's contacts exerted over the last step
   Vec3 contact_torque = Vec3::Zero();                // the same, torque about the centre of mass
   Vec3 joint_torque = Vec3::Zero();                  // the hinge's spring and damper over the last step
+  std::vector<Vec3> contact_by_body;                 // an obstacle: each body's contact force on it, last step
   // The acceleration the pressure solve sees the body with (strong coupling: the converged one).
   Vec3 acceleration = Vec3::Zero(), angular_acceleration = Vec3::Zero();
   bool strong = true;    // coupling bullet (strong) or bullet-explicit
   bool passive = false;  // coupling koshizuka-oka
   bool held = false;     // held where it started (input.held_until not yet reached)
-  int bullet = -1;       // the body's index in the Bullet world (-1: passive)
+  int bullet = -1;       // the body's index in the Bullet world (-1: passive); an obstacle's among its statics
   // Passive: the inertia of its particles per unit particle mass, body frame (passive_solid.hpp), and the
   // density they carry (the body's mass over its particles' volume).
   Eigen::Matrix3d particle_inertia = Eigen::Matrix3d::Zero();
@@ -99,13 +103,17 @@ class RigidBodies {
   void move_tank(const Vec<Dim>& c, const Vec<Dim>& d, const Eigen::Matrix<double, Dim, Dim>& R, bool teleport = false);
   bool any_passive() const;
 
-  // Strong coupling, one sub-iteration: the accelerations that the last wrench (with the last step's
-  // contact force) implies, against the trial ones; returns the largest residual, m/s^2 (angular
-  // accelerations times the body's radius of gyration). The trial accelerations are then updated with
-  // Aitken's relaxation and given to the body particles.
+  // Strong coupling, one sub-iteration: the accelerations that the last wrench (with the contacts the
+  // bodies are expected to keep) implies, against the trial ones; returns the largest residual, m/s^2
+  // (angular accelerations times the body's radius of gyration). The trial accelerations are then
+  // updated with Aitken's relaxation and given to the body particles.
   bool any_strong() const;
   void start_iterations();
   double relax(Particles<Dim>& p);
+  std::size_t worst() const { return worst_; }  // the body of the largest residual in the last relax()
+  // The trial of the smallest residual of this step's sub-iterations given to the bodies again (for a
+  // step that reached the limit: its wrench is then solved once more); returns that residual.
+  double restore_best(Particles<Dim>& p);
 
   const std::vector<RigidBody<Dim>>& bodies() const { return bodies_; }
 
@@ -118,9 +126,15 @@ class RigidBodies {
   std::vector<Vec3> partial_force_, partial_torque_;  // per thread x body, reduced in thread order
   std::vector<SolidMoments> partial_moments_;        // the same, for the passive solids
   std::vector<std::pair<int, Vec3>> tank_walls_;     // Bullet's index and rest centre of each tank wall
-  std::vector<double> residual_, last_residual_;  // Aitken: stacked (a, alpha * gyration) per body
-  double omega_ = 0.5;  // Aitken's relaxation, carried from step to step
+  std::vector<std::size_t> of_bullet_;               // Bullet's body index -> the body's index here
+  std::vector<Vec3> scratch_contacts_;               // per Bullet body
+  // Aitken: the trial accelerations and residuals, stacked (a, alpha * gyration) per body, the last
+  // residual and the relaxation (carried from step to step); the step's best trial
+  Eigen::VectorXd trial_, residual_, last_residual_, best_trial_;
+  double omega_ = 0.5, best_residual_ = 0;
   int iteration_ = 0;
+  std::size_t worst_ = 0;
+  void give_trial(Particles<Dim>& p);  // the trial accelerations to the bodies and their particles
   void set_particle_accelerations(Particles<Dim>& p) const;
 };
 

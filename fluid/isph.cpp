@@ -24,7 +24,7 @@ Isph<Dim>::Isph(Particles<Dim>& particles, const Kernel<Dim>& kernel,
     solver_ = std::make_unique<CholmodSolver>();
   else
     solver_ = std::make_unique<ConjugateGradient>(par.tolerance, par.max_iterations, par.two_level);
-  ppe_.set_container_bodies(par.container_bodies);
+  ppe_.set_walled_bodies(par.walled_bodies);
 }
 
 template <int Dim>

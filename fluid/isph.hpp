@@ -32,7 +32,7 @@ struct IsphParameters {
   bool shifting = true;  // Fickian particle shifting after each step
   double smagorinsky = 0;  // C_s of the eddy viscosity (eddy_viscosity.hpp); 0: none
   bool body_reactions = false;  // record the water's force on the body particles (moving boundaries)
-  std::vector<std::uint8_t> container_bodies;  // per body: 1 for a container (PressurePoisson::set_container_bodies)
+  std::vector<std::uint8_t> walled_bodies;  // per body: 1 for a container or an obstacle (PressurePoisson::set_walled_bodies)
 };
 
 template <int Dim>

@@ -84,8 +84,8 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
     // Not for bodies: their velocity is in the water rows' divergence instead (above), which lets the water
     // follow a body that moves away too; with the impact term the force on a sinking circle was ten times
     // noisier and set it spinning (docs/methods.md).
-    // A container holds its water as a tank does: its rows take the condition too.
-    const bool walled = p.kind[i] != ParticleKind::body || is_container_row(p, i);
+    // A container holds its water as a tank does, and an obstacle stands as one: their rows take it too.
+    const bool walled = p.kind[i] != ParticleKind::body || is_walled_row(p, i);
     impact_[row] = !water && diag > 0 && walled ? rho0 * inv_dt * (approach_sum / diag) * depth_sum : 0.0;
     b += impact_[row];
     A_.diagonal[row] = diag > 0 ? diag : 1.0;  // an isolated row decouples with P = 0

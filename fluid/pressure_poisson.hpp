@@ -48,9 +48,10 @@ class PressurePoisson {
   // depends on the positions only: a strong coupling's sub-iterations reuse it, and its preconditioner).
   void update_moving_rows(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
                           double rho0, const Vec<Dim>& gravity);
-  // The bodies (by index) whose particles hold water in, as a tank's walls do: a container's rows take
-  // the walls' impact condition, without which a shoreline on its tilted floor blew up (docs/methods.md).
-  void set_container_bodies(std::vector<std::uint8_t> container) { container_ = std::move(container); }
+  // The bodies (by index) whose particles hold water in or stand fixed, as a tank's walls do: a
+  // container's and an obstacle's rows take the walls' impact condition, without which a shoreline on a
+  // container's tilted floor blew up (docs/methods.md).
+  void set_walled_bodies(std::vector<std::uint8_t> walled) { walled_ = std::move(walled); }
   // Solves, warm-started from the particles' current pressure, and writes the result back to them.
   SolveReport solve(PressureSolver& solver, Particles<Dim>& p);
 
@@ -60,8 +61,8 @@ class PressurePoisson {
 
  private:
   void pin_floating_components(const Particles<Dim>& p);
-  bool is_container_row(const Particles<Dim>& p, std::size_t i) const {
-    return p.kind[i] == ParticleKind::body && static_cast<std::size_t>(p.body[i]) < container_.size() && container_[p.body[i]];
+  bool is_walled_row(const Particles<Dim>& p, std::size_t i) const {
+    return p.kind[i] == ParticleKind::body && static_cast<std::size_t>(p.body[i]) < walled_.size() && walled_[p.body[i]];
   }
 
   SystemMatrix A_;
@@ -73,7 +74,7 @@ class PressurePoisson {
   std::vector<std::int64_t> component_state_;
   std::vector<std::uint8_t> pin_;
   std::vector<double> surface_pressure_;  // scratch of set_free_surface_pressure
-  std::vector<std::uint8_t> container_;   // per body: 1 for a container
+  std::vector<std::uint8_t> walled_;      // per body: 1 for a container or an obstacle
   std::vector<double> impact_;            // per row: the impact condition's share of the right-hand side
   std::size_t pinned_ = 0;
 };

@@ -23,13 +23,18 @@ void print_plan(const Simulation<Dim>& sim) {
              sim.smoothing_length());
   if (const auto* b = sim.bodies()) {
     for (const auto& body : b->bodies()) {
+      if (body.input.obstacle) {
+        fmt::print("obstacle {}: {} particles, volume {:.6g} m^3, fixed (a static Bullet shape)\n", body.input.name,
+                   body.particles, body.volume);
+        continue;
+      }
       fmt::print("body {}: {} particles, mass {:.6g} kg, volume {:.6g} m^3, inertia [{:.4g}, {:.4g}, {:.4g}] kg m^2, {}",
                  body.input.name, body.particles, body.mass, body.volume, body.inertia[0], body.inertia[1],
                  body.inertia[2], body.input.coupling);
       if (body.passive) fmt::print(" (filled, particles of density {:.6g} kg/m^3)", body.solid_density);
       fmt::print("\n");
     }
-    fmt::print("Bullet world: {}\n", b->has_bullet() ? "the tank's walls and the bullet bodies"
+    fmt::print("Bullet world: {}\n", b->has_bullet() ? "the tank's walls, the obstacles and the bullet bodies"
                                                      : "none (every body is koshizuka-oka)");
   }
   fmt::print("stages, each step:\n");
@@ -74,6 +79,10 @@ int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
   fmt::print("summary: {} steps to t = {:.6g} s in {:.2f} s wall ({} threads); {:.3g} particle-steps/s; {} frames -> {}\n",
              sim.steps(), sim.time(), wall, omp_get_max_threads(), p.size() * sim.steps() / std::max(wall, 1e-9),
              out.frames(), out.path());
+  if (const auto& c = sim.coupling_shortfall(); c.steps > 0)
+    fmt::print("strong coupling: {} of {} steps reached coupling_iterations ({}) above the tolerance and went on with "
+               "their best iterate; the largest residual {:.3g} m/s^2, body '{}' at t = {:.6g} s (/stats/coupling_residual)\n",
+               c.steps, sim.steps(), sim.scene().coupling_iterations, c.worst, c.body, c.at);
   double staged = 0;
   for (const auto& s : sim.stages()) staged += s.seconds;
   for (const auto& s : sim.stages())

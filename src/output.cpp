@@ -30,7 +30,7 @@ struct Output::Impl {
   H5::Group frames;
   H5::DataSet stats[stat_count];
   hsize_t stat_rows = 0;
-  H5::DataSet coupling;
+  H5::DataSet coupling, coupling_residual;
   std::vector<H5::DataSet> probe_time, probe_value;
   hsize_t probe_rows = 0;
   std::vector<std::array<H5::DataSet, 8>> body_sets;  // time, position, orientation, ... per body
@@ -107,18 +107,23 @@ Output::Output(const std::string& path, const RunAttributes& a, const std::vecto
 void Output::declare_coupling() {
   H5::Group stats = impl_->file.openGroup("/stats");
   impl_->coupling = growing_dataset(stats, "coupling_iterations", H5::PredType::NATIVE_INT);
+  impl_->coupling_residual = growing_dataset(stats, "coupling_residual", H5::PredType::NATIVE_DOUBLE);
   coupling_ = true;
 }
 
-void Output::declare_probes(const std::vector<std::string>& names) {
-  if (names.empty()) return;
-  H5::Group probes = impl_->file.createGroup("/probes");
-  for (const auto& name : names) {
-    H5::Group g = probes.createGroup(name);
+void Output::declare_probes(const std::vector<ProbeAttributes>& probes) {
+  if (probes.empty()) return;
+  H5::Group group = impl_->file.createGroup("/probes");
+  for (const auto& probe : probes) {
+    H5::Group g = group.createGroup(probe.name);
+    string_attribute(g, "kind", probe.kind);
+    string_attribute(g, "unit", probe.unit);
     impl_->probe_time.push_back(growing_dataset(g, "time", H5::PredType::NATIVE_DOUBLE));
-    impl_->probe_value.push_back(growing_dataset(g, "value", H5::PredType::NATIVE_DOUBLE));
+    impl_->probe_value.push_back(probe.width == 1 ? growing_dataset(g, "value", H5::PredType::NATIVE_DOUBLE)
+                                                  : growing_table(g, "value", probe.width));
+    probe_widths_.push_back(probe.width);
+    probe_columns_ += probe.width;
   }
-  probes_ = names.size();
 }
 
 void Output::declare_bodies(const std::vector<BodyAttributes>& bodies) {
@@ -144,6 +149,17 @@ void Output::declare_bodies(const std::vector<BodyAttributes>& bodies) {
     impl_->body_sets.push_back(sets);
   }
   bodies_ = bodies.size();
+}
+
+void Output::declare_obstacles(const std::vector<std::pair<std::string, std::string>>& name_shape, int first_index) {
+  if (name_shape.empty()) return;
+  H5::Group group = impl_->file.createGroup("/obstacles");
+  for (std::size_t k = 0; k < name_shape.size(); ++k) {
+    H5::Group g = group.createGroup(name_shape[k].first);
+    string_attribute(g, "shape", name_shape[k].second);
+    scalar_attribute(g, "body_index", H5::PredType::NATIVE_INT, first_index + static_cast<int>(k));
+  }
+  obstacles_ = name_shape.size();
 }
 
 void Output::record_bodies(double time, const std::vector<BodyRow>& rows) {
@@ -198,7 +214,7 @@ void Output::write_frame(double time, const Particles<Dim>& p) {
           .write(k.data(), H5::PredType::NATIVE_UINT8);
     }
   }
-  if (bodies_ > 0) {  // each particle's body index, -1 for water and walls
+  if (bodies_ + obstacles_ > 0) {  // each particle's body index (obstacles after the bodies), -1 for water and walls
     std::vector<std::int32_t> b(n);
     for (std::size_t i = 0; i < n; ++i) b[i] = p.body[by_id_[i]];
     hsize_t dims = n;
@@ -233,18 +249,25 @@ void Output::flush() {
       std::vector<int> v(rows);
       for (hsize_t r = 0; r < rows; ++r) v[r] = pending_[r].coupling_iterations;
       append(impl_->coupling, v, start, H5::PredType::NATIVE_INT);
+      std::vector<double> res(rows);
+      for (hsize_t r = 0; r < rows; ++r) res[r] = pending_[r].coupling_residual;
+      append(impl_->coupling_residual, res, start, H5::PredType::NATIVE_DOUBLE);
     }
     impl_->stat_rows = start + rows;
     pending_.clear();
   }
-  if (probes_ > 0 && !pending_probes_.empty()) {
-    const std::size_t stride = probes_ + 1, rows = pending_probes_.size() / stride;
-    std::vector<double> t(rows), v(rows);
+  if (probe_columns_ > 0 && !pending_probes_.empty()) {
+    const std::size_t stride = probe_columns_ + 1, rows = pending_probes_.size() / stride;
+    std::vector<double> t(rows), v;
     for (std::size_t r = 0; r < rows; ++r) t[r] = pending_probes_[r * stride];
-    for (std::size_t q = 0; q < probes_; ++q) {
-      for (std::size_t r = 0; r < rows; ++r) v[r] = pending_probes_[r * stride + 1 + q];
+    for (std::size_t q = 0, column = 1; q < probe_widths_.size(); column += probe_widths_[q++]) {
+      const std::size_t w = probe_widths_[q];
+      v.resize(rows * w);
+      for (std::size_t r = 0; r < rows; ++r)
+        for (std::size_t k = 0; k < w; ++k) v[r * w + k] = pending_probes_[r * stride + column + k];
       append(impl_->probe_time[q], t, impl_->probe_rows, H5::PredType::NATIVE_DOUBLE);
-      append(impl_->probe_value[q], v, impl_->probe_rows, H5::PredType::NATIVE_DOUBLE);
+      if (w == 1) append(impl_->probe_value[q], v, impl_->probe_rows, H5::PredType::NATIVE_DOUBLE);
+      else append_rows(impl_->probe_value[q], v, impl_->probe_rows, w);
     }
     impl_->probe_rows += rows;
     pending_probes_.clear();

@@ -16,6 +16,7 @@ struct StepStatistics {
   int ppe_iterations;
   double ppe_residual;
   int coupling_iterations;  // sub-iterations of the strong body coupling (0 without)
+  double coupling_residual;  // its last residual (m/s^2)
 };
 
 struct RunAttributes {
@@ -33,11 +34,17 @@ class Output {
   template <int Dim>
   void write_frame(double time, const Particles<Dim>& p);
   void record(const StepStatistics& s) { pending_.push_back(s); }
-  // Probes: one group /probes/<name> with `time` and `value`, a row per sample.
-  void declare_probes(const std::vector<std::string>& names);
-  // Adds /stats/coupling_iterations (runs with strongly coupled bodies); call before the first record.
+  // Probes: one group /probes/<name> with `time` and `value`, a row per sample; `value` is 1-D for a
+  // scalar probe (width 1) and T x width for a vector one (a force: width 3).
+  struct ProbeAttributes {
+    std::string name, kind, unit;
+    std::size_t width = 1;
+  };
+  void declare_probes(const std::vector<ProbeAttributes>& probes);
+  // Adds /stats/coupling_iterations and coupling_residual (runs with strongly coupled bodies); call
+  // before the first record.
   void declare_coupling();
-  void record_probes(double time, const std::vector<double>& values);
+  void record_probes(double time, const std::vector<double>& values);  // every probe's columns, in order
   // Bodies: /bodies/<name> with time, position, orientation (w, x, y, z), velocity, angular_velocity,
   // force, torque, contact_force, one row per step; attributes as given.
   struct BodyAttributes {
@@ -53,6 +60,9 @@ class Output {
     std::array<double, 4> orientation;
   };
   void declare_bodies(const std::vector<BodyAttributes>& bodies);
+  // Obstacles: /obstacles/<name> with attributes `shape` and `body_index`, the index their particles
+  // carry in the frames' `body` dataset (after the bodies'); no datasets (their forces are probes).
+  void declare_obstacles(const std::vector<std::pair<std::string, std::string>>& name_shape, int first_index);
   void record_bodies(double time, const std::vector<BodyRow>& rows);
   void flush();  // statistics rows, then the HDF5 buffers to disk
   std::size_t frames() const { return frame_times_.size(); }
@@ -68,11 +78,12 @@ class Output {
   std::vector<std::string> fields_;
   std::vector<double> frame_times_;
   std::vector<StepStatistics> pending_;
-  std::vector<double> pending_probes_;  // rows of (time, value per probe)
-  std::size_t probes_ = 0;
+  std::vector<double> pending_probes_;  // rows of (time, every probe's columns)
+  std::vector<std::size_t> probe_widths_;
+  std::size_t probe_columns_ = 0;
   std::vector<double> pending_body_time_;
   std::vector<BodyRow> pending_bodies_;  // rows of all bodies, step by step
-  std::size_t bodies_ = 0;
+  std::size_t bodies_ = 0, obstacles_ = 0;
   bool pressure_solve_ = true;
   bool coupling_ = false;  // the ppe_* statistics exist only for a model that solves for pressure
   std::vector<std::uint32_t> by_id_;  // scratch: row of each id

@@ -358,6 +358,80 @@ std::string group_name(Map& m, const std::string& group, const Entries& earlier)
   return name;
 }
 
+// The `shape` of a body or an obstacle (p: its path, e.g. "bodies[2]"): its kind and size, a mesh read and
+// checked, and no thinner than two particle spacings.
+void read_shape(const Context& c, Map& m, const std::string& p, const Scene& s, BodySpec& b) {
+  const int dim = s.dimension;
+  // shape: a mapping with exactly one key, the shape's kind
+  if (!m.has("shape")) m.missing("shape", dim == 2 ? "{rectangle: [lx, ly]} or {circle: r}" : "{box: [lx, ly, lz]}, {sphere: r}, {cylinder: {radius: r, length: l}} or {mesh: {file: F}}");
+  const YAML::Node shape = m["shape"];
+  const std::vector<std::string> kinds = dim == 2 ? std::vector<std::string>{"rectangle", "circle", "container"}
+                                                  : std::vector<std::string>{"box", "sphere", "cylinder", "mesh", "container"};
+  if (!shape.IsMap() || shape.size() != 1)
+    fail(c, shape, p + ".shape", fmt::format("expected one of {} with its size, e.g. {}", fmt::join(kinds, ", "),
+                                             dim == 2 ? "{rectangle: [0.1, 0.05]}" : "{box: [0.1, 0.1, 0.05]}"));
+  Map sm(c, shape, p + ".shape");
+  b.shape = shape.begin()->first.as<std::string>();
+  if (std::find(kinds.begin(), kinds.end(), b.shape) == kinds.end()) {
+    for (const auto& k : kinds) sm[k];
+    sm.finish();  // reports the unknown kind with the ones a scene of this dimension has
+  }
+  const std::string sp = p + ".shape." + b.shape;
+  if (b.shape == "box" || b.shape == "rectangle") {
+    b.size = vector(sm, b.shape, dim, "the full lengths along the body's axes (m)");
+  } else if (b.shape == "sphere" || b.shape == "circle") {
+    b.size = {number(sm, b.shape, "the radius (m)", positive)};
+  } else if (b.shape == "container") {
+    Map cm(c, sm[b.shape], sp);
+    b.size = vector(cm, "inner", dim, "the inner lengths along the body's axes, the last the walls' height (m)");
+    b.size.push_back(number(cm, "wall", "the thickness of the floor and the walls (m)", positive));
+    cm.finish();
+  } else if (b.shape == "mesh") {
+    Map mm(c, sm[b.shape], sp);
+    if (!mm.has("file")) mm.missing("file", "the mesh file, .stl (binary or ASCII) or .obj, relative to the scene file");
+    b.mesh_file = text(mm, "file", "");
+    b.mesh_scale = number(mm, "scale", "the factor from the file's units to metres", positive, 1.0);
+    mm.finish();
+    std::filesystem::path where(b.mesh_file);
+    if (where.is_relative()) where = std::filesystem::path(c.file).parent_path() / where;
+    b.mesh_path = where.lexically_normal().string();
+    try {
+      TriangleMesh mesh = TriangleMesh::read(b.mesh_path, b.mesh_scale);
+      mesh.check_closed(b.mesh_path);
+      b.mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
+    } catch (const MeshError& e) {
+      fail(c, sm[b.shape]["file"], sp + ".file", e.what());
+    }
+    Eigen::Vector3d lo, hi;
+    b.mesh->bounds(lo, hi);
+    b.size = {hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z()};  // its extent, for the thinness check
+  } else {
+    Map cyl(c, sm[b.shape], sp);
+    b.size = {number(cyl, "radius", "the radius (m)", positive), number(cyl, "length", "the length along the body's z axis (m)", positive)};
+    cyl.finish();
+  }
+  sm.finish();
+  for (double l : b.size)
+    if (l <= 0) fail(c, shape, sp, "expected positive lengths (m)");
+  const double thinnest = (b.shape == "sphere" || b.shape == "circle" || b.shape == "cylinder")
+                              ? std::min(2 * b.size[0], b.shape == "cylinder" ? b.size[1] : 2 * b.size[0])
+                              : *std::min_element(b.size.begin(), b.size.end());
+  if (b.shape == "container") {
+    // its walls are a body's particles: a whole number of spacings thick, and thick enough that the
+    // water inside sees a full kernel support of them
+    const double t = b.size.back(), layers = t / s.fluid.spacing;
+    const double support = 2 * s.fluid.smoothing_ratio * s.fluid.spacing;
+    if (std::abs(layers - std::round(layers)) > 1e-6 || t < support - 1e-9 * t)
+      fail(c, sm[b.shape]["wall"], sp + ".wall",
+           fmt::format("the wall is {} m thick: give a whole number of spacings ({} m) of at least the kernel's "
+                       "support ({} m), so that the water inside meets a full wall",
+                       t, s.fluid.spacing, support));
+  }
+  if (thinnest < 2 * s.fluid.spacing)
+    fail(c, shape, sp, fmt::format("the body is {} m thin, less than two particle spacings ({} m): refine fluid.spacing "
+                                   "or thicken the body", thinnest, 2 * s.fluid.spacing));
+}
+
 // A point (a body's centre, a probe) must lie in the tank, its walls' faces included.
 void require_in_tank(const Context& c, const YAML::Node& n, const std::string& path, const std::vector<double>& x,
                      const Scene& s) {
@@ -365,6 +439,33 @@ void require_in_tank(const Context& c, const YAML::Node& n, const std::string& p
     const double lo = s.tank.origin[d], hi = lo + s.tank.size[d], eps = 1e-9 * s.tank.size[d];
     if (x[d] < lo - eps || x[d] > hi + eps)
       fail(c, n, path, fmt::format("component {} ({} m) lies outside the tank, [{}, {}] m", d, x[d], lo, hi));
+  }
+}
+
+// The orientation of a body or an obstacle: 2D an angle about z (rad), 3D a quaternion w, x, y, z (made unit).
+std::vector<double> read_orientation(const Context& c, Map& m, const std::string& p, int dim) {
+  if (dim == 2) {
+    const double angle = number(m, "orientation", "the angle about z (rad)", {}, 0.0);
+    return {std::cos(angle / 2), 0, 0, std::sin(angle / 2)};
+  }
+  std::vector<double> q = vector(m, "orientation", 4, "the orientation as a quaternion w, x, y, z", {1, 0, 0, 0});
+  double q2 = 0;
+  for (double v : q) q2 += v * v;
+  if (q2 < 1e-12) fail(c, m.node()["orientation"], p + ".orientation", "the quaternion is zero");
+  for (double& v : q) v /= std::sqrt(q2);
+  return q;
+}
+
+// A body's or an obstacle's position must lie in the tank; a mesh's places the file's origin, and its
+// centroid is what must lie there.
+void require_shape_in_tank(const Context& c, Map& m, const std::string& p, const Scene& s, const BodySpec& b) {
+  if (b.mesh) {
+    const Eigen::Quaterniond q(b.orientation[0], b.orientation[1], b.orientation[2], b.orientation[3]);
+    const Eigen::Vector3d centroid = Eigen::Vector3d(b.position[0], b.position[1], b.position[2]) +
+                                     q * b.mesh->mass_properties().centroid;
+    require_in_tank(c, m.node()["position"], p + ".position", {centroid.x(), centroid.y(), centroid.z()}, s);
+  } else {
+    require_in_tank(c, m.node()["position"], p + ".position", b.position, s);
   }
 }
 
@@ -572,74 +673,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
       Map m(c, bodies[i], p);
       BodySpec b;
       b.name = group_name(m, "/bodies", s.bodies);
-      // shape: a mapping with exactly one key, the shape's kind
-      if (!m.has("shape")) m.missing("shape", dim == 2 ? "{rectangle: [lx, ly]} or {circle: r}" : "{box: [lx, ly, lz]}, {sphere: r}, {cylinder: {radius: r, length: l}} or {mesh: {file: F}}");
-      const YAML::Node shape = m["shape"];
-      const std::vector<std::string> kinds = dim == 2 ? std::vector<std::string>{"rectangle", "circle", "container"}
-                                                      : std::vector<std::string>{"box", "sphere", "cylinder", "mesh", "container"};
-      if (!shape.IsMap() || shape.size() != 1)
-        fail(c, shape, p + ".shape", fmt::format("expected one of {} with its size, e.g. {}", fmt::join(kinds, ", "),
-                                                 dim == 2 ? "{rectangle: [0.1, 0.05]}" : "{box: [0.1, 0.1, 0.05]}"));
-      Map sm(c, shape, p + ".shape");
-      b.shape = shape.begin()->first.as<std::string>();
-      if (std::find(kinds.begin(), kinds.end(), b.shape) == kinds.end()) {
-        for (const auto& k : kinds) sm[k];
-        sm.finish();  // reports the unknown kind with the ones a scene of this dimension has
-      }
-      const std::string sp = p + ".shape." + b.shape;
-      if (b.shape == "box" || b.shape == "rectangle") {
-        b.size = vector(sm, b.shape, dim, "the full lengths along the body's axes (m)");
-      } else if (b.shape == "sphere" || b.shape == "circle") {
-        b.size = {number(sm, b.shape, "the radius (m)", positive)};
-      } else if (b.shape == "container") {
-        Map cm(c, sm[b.shape], sp);
-        b.size = vector(cm, "inner", dim, "the inner lengths along the body's axes, the last the walls' height (m)");
-        b.size.push_back(number(cm, "wall", "the thickness of the floor and the walls (m)", positive));
-        cm.finish();
-      } else if (b.shape == "mesh") {
-        Map mm(c, sm[b.shape], sp);
-        if (!mm.has("file")) mm.missing("file", "the mesh file, .stl (binary or ASCII) or .obj, relative to the scene file");
-        b.mesh_file = text(mm, "file", "");
-        b.mesh_scale = number(mm, "scale", "the factor from the file's units to metres", positive, 1.0);
-        mm.finish();
-        std::filesystem::path where(b.mesh_file);
-        if (where.is_relative()) where = std::filesystem::path(c.file).parent_path() / where;
-        b.mesh_path = where.lexically_normal().string();
-        try {
-          TriangleMesh mesh = TriangleMesh::read(b.mesh_path, b.mesh_scale);
-          mesh.check_closed(b.mesh_path);
-          b.mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
-        } catch (const MeshError& e) {
-          fail(c, sm[b.shape]["file"], sp + ".file", e.what());
-        }
-        Eigen::Vector3d lo, hi;
-        b.mesh->bounds(lo, hi);
-        b.size = {hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z()};  // its extent, for the thinness check
-      } else {
-        Map cyl(c, sm[b.shape], sp);
-        b.size = {number(cyl, "radius", "the radius (m)", positive), number(cyl, "length", "the length along the body's z axis (m)", positive)};
-        cyl.finish();
-      }
-      sm.finish();
-      for (double l : b.size)
-        if (l <= 0) fail(c, shape, sp, "expected positive lengths (m)");
-      const double thinnest = (b.shape == "sphere" || b.shape == "circle" || b.shape == "cylinder")
-                                  ? std::min(2 * b.size[0], b.shape == "cylinder" ? b.size[1] : 2 * b.size[0])
-                                  : *std::min_element(b.size.begin(), b.size.end());
-      if (b.shape == "container") {
-        // its walls are a body's particles: a whole number of spacings thick, and thick enough that the
-        // water inside sees a full kernel support of them
-        const double t = b.size.back(), layers = t / s.fluid.spacing;
-        const double support = 2 * s.fluid.smoothing_ratio * s.fluid.spacing;
-        if (std::abs(layers - std::round(layers)) > 1e-6 || t < support - 1e-9 * t)
-          fail(c, sm[b.shape]["wall"], sp + ".wall",
-               fmt::format("the wall is {} m thick: give a whole number of spacings ({} m) of at least the kernel's "
-                           "support ({} m), so that the water inside meets a full wall",
-                           t, s.fluid.spacing, support));
-      }
-      if (thinnest < 2 * s.fluid.spacing)
-        fail(c, shape, sp, fmt::format("the body is {} m thin, less than two particle spacings ({} m): refine fluid.spacing "
-                                       "or thicken the body", thinnest, 2 * s.fluid.spacing));
+      read_shape(c, m, p, s, b);
       const bool has_density = m.has("density"), has_mass = m.has("mass");
       if (has_density == has_mass)
         fail(c, has_mass ? m.node()["mass"] : m.node(), p + (has_mass ? ".mass" : ""),
@@ -671,18 +705,9 @@ Scene parse(const YAML::Node& root, const Context& c) {
                                               : shape_centre ? "the position of the shape's centre (a container's: the middle of its inner floor) (m)"
                                                              : "the position of the centre of mass (m)");
       b.velocity = vector(m, "velocity", dim, "the initial velocity (m/s)", std::vector<double>(dim, 0.0));
-      if (dim == 2) {
-        const double angle = number(m, "orientation", "the angle about z (rad)", {}, 0.0);
-        b.orientation = {std::cos(angle / 2), 0, 0, std::sin(angle / 2)};
-        b.angular_velocity = {0, 0, number(m, "angular_velocity", "the angular velocity about z (rad/s)", {}, 0.0)};
-      } else {
-        b.orientation = vector(m, "orientation", 4, "the orientation as a quaternion w, x, y, z", {1, 0, 0, 0});
-        double q2 = 0;
-        for (double v : b.orientation) q2 += v * v;
-        if (q2 < 1e-12) fail(c, m.node()["orientation"], p + ".orientation", "the quaternion is zero");
-        for (double& v : b.orientation) v /= std::sqrt(q2);
-        b.angular_velocity = vector(m, "angular_velocity", 3, "the angular velocity (rad/s)", {0, 0, 0});
-      }
+      b.orientation = read_orientation(c, m, p, dim);
+      b.angular_velocity = dim == 2 ? std::vector<double>{0, 0, number(m, "angular_velocity", "the angular velocity about z (rad/s)", {}, 0.0)}
+                                    : vector(m, "angular_velocity", 3, "the angular velocity (rad/s)", {0, 0, 0});
       b.friction = number(m, "friction", "the friction coefficient", non_negative, 0.5);
       b.restitution = number(m, "restitution", "the restitution coefficient", {0.0, 1.0}, 0.0);
       if (m.has("joint")) {
@@ -709,19 +734,44 @@ Scene parse(const YAML::Node& root, const Context& c) {
         fail(c, m.has("coupling") ? m.node()["coupling"] : top.node()["coupling"], m.has("coupling") ? p + ".coupling" : "coupling",
              "the koshizuka-oka coupling solves the body's particles in the pressure projection: it needs "
              "fluid.model: isph (under wcsph use bullet or bullet-explicit)");
-      if (b.mesh) {  // the position places the file's origin: the centroid is what must lie in the tank
-        const Eigen::Quaterniond q(b.orientation[0], b.orientation[1], b.orientation[2], b.orientation[3]);
-        const Eigen::Vector3d centroid = Eigen::Vector3d(b.position[0], b.position[1], b.position[2]) +
-                                         q * b.mesh->mass_properties().centroid;
-        require_in_tank(c, m.node()["position"], p + ".position", {centroid.x(), centroid.y(), centroid.z()}, s);
-      } else {
-        require_in_tank(c, m.node()["position"], p + ".position", b.position, s);
-      }
+      require_shape_in_tank(c, m, p, s, b);
       m.finish();
       s.bodies.push_back(b);
     }
   } else {
     top["bodies"];
+  }
+
+  // fixed obstacles: walls of particles and static Bullet shapes, built from one geometry
+  if (top.has("obstacles")) {
+    const YAML::Node obstacles = top["obstacles"];
+    if (!obstacles.IsSequence()) fail(c, obstacles, "obstacles", "expected a list of obstacles, got " + show(obstacles));
+    for (std::size_t i = 0; i < obstacles.size(); ++i) {
+      const std::string p = fmt::format("obstacles[{}]", i);
+      Map m(c, obstacles[i], p);
+      BodySpec b;
+      b.name = group_name(m, "/obstacles", s.obstacles);
+      for (const auto& other : s.bodies)
+        if (other.name == b.name)
+          fail(c, m.node()["name"], p + ".name", "the name '" + b.name + "' is a body's too: probes name either");
+      read_shape(c, m, p, s, b);
+      if (b.shape == "container")
+        fail(c, m.node()["shape"], p + ".shape", "a container is a body that carries water; an obstacle is solid (a box, a cylinder, a mesh)");
+      b.position = vector(m, "position", dim, b.shape == "mesh" ? "the position of the mesh file's origin (m)" : "the position of the shape's centre (m)");
+      b.orientation = read_orientation(c, m, p, dim);
+      b.velocity.assign(dim, 0.0);
+      b.angular_velocity = {0, 0, 0};
+      // a contact's coefficients are the products of both sides' (Bullet's rule): by default 1, so that
+      // the bodies' own apply, as against the tank's walls
+      b.friction = number(m, "friction", "the friction coefficient", non_negative, 1.0);
+      b.restitution = number(m, "restitution", "the restitution coefficient", {0.0, 1.0}, 1.0);
+      b.coupling = "obstacle";
+      require_shape_in_tank(c, m, p, s, b);
+      m.finish();
+      s.obstacles.push_back(b);
+    }
+  } else {
+    top["obstacles"];
   }
 
   if (s.water.empty() && s.bodies.empty())
@@ -782,7 +832,24 @@ Scene parse(const YAML::Node& root, const Context& c) {
       Map m(c, probes[i], p);
       Probe probe;
       probe.name = group_name(m, "/probes", s.probes);
-      probe.kind = choice(m, "kind", {"pressure", "water_level"}, "");
+      probe.kind = choice(m, "kind", {"pressure", "water_level", "force", "contact"}, "");
+      if (probe.kind == "force" || probe.kind == "contact") {
+        // on an obstacle: the water's force, or the bodies' contact force (all of them, or one)
+        probe.obstacle = text(m, "obstacle", "");
+        if (probe.obstacle.empty()) m.missing("obstacle", "the name of the obstacle the probe reads the force on");
+        if (std::none_of(s.obstacles.begin(), s.obstacles.end(), [&](const BodySpec& o) { return o.name == probe.obstacle; }))
+          fail(c, m.node()["obstacle"], p + ".obstacle", fmt::format("no obstacle is named '{}'", probe.obstacle));
+        if (probe.kind == "contact") {
+          probe.body = text(m, "body", "");
+          if (m.has("body") && std::none_of(s.bodies.begin(), s.bodies.end(), [&](const BodySpec& o) { return o.name == probe.body; }))
+            fail(c, m.node()["body"], p + ".body", fmt::format("no body is named '{}'", probe.body));
+        } else {
+          m["body"];
+        }
+        m.finish();
+        s.probes.push_back(probe);
+        continue;
+      }
       probe.position = vector(m, "position", dim, "the probe's point (m)");
       if (m.has("to")) {
         if (probe.kind != "pressure")
@@ -832,6 +899,8 @@ Scene parse(const YAML::Node& root, const Context& c) {
     const YAML::Node motion = top.node()["tank"]["motion"];
     if (!s.damping_zones.empty())
       fail(c, motion, "tank.motion", "damping zones stand still in space; a moving tank cannot have them yet");
+    if (!s.obstacles.empty())
+      fail(c, motion, "tank.motion", "obstacles stand still in space; a moving tank cannot have them yet");
   }
 
   // output
@@ -974,6 +1043,27 @@ std::string to_yaml(const Scene& s) {
     e << YAML::EndMap << YAML::EndMap;
   }
   e << YAML::EndSeq;
+  const auto shape = [&](const BodySpec& b) {
+    e << YAML::Key << "shape" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << b.shape << YAML::Value;
+    if (b.shape == "box" || b.shape == "rectangle") vec(b.size);
+    else if (b.shape == "mesh")
+      e << YAML::BeginMap << YAML::Key << "file" << YAML::Value << b.mesh_file << YAML::Key << "scale" << YAML::Value
+        << b.mesh_scale << YAML::EndMap;
+    else if (b.shape == "cylinder")
+      e << YAML::BeginMap << YAML::Key << "radius" << YAML::Value << b.size[0] << YAML::Key << "length" << YAML::Value
+        << b.size[1] << YAML::EndMap;
+    else if (b.shape == "container") {
+      e << YAML::BeginMap << YAML::Key << "inner" << YAML::Value;
+      vec(std::vector<double>(b.size.begin(), b.size.end() - 1));
+      e << YAML::Key << "wall" << YAML::Value << b.size.back() << YAML::EndMap;
+    } else e << b.size[0];
+    e << YAML::EndMap;
+  };
+  const auto orientation = [&](const BodySpec& b) {
+    e << YAML::Key << "orientation" << YAML::Value;
+    if (s.dimension == 2) e << 2 * std::atan2(b.orientation[3], b.orientation[0]);
+    else vec(b.orientation);
+  };
   if (!s.bodies.empty()) {
     e << YAML::Key << "coupling" << YAML::Value << s.coupling;
     e << YAML::Key << "coupling_tolerance" << YAML::Value << s.coupling_tolerance;
@@ -982,20 +1072,7 @@ std::string to_yaml(const Scene& s) {
     e << YAML::Key << "bodies" << YAML::Value << YAML::BeginSeq;
     for (const auto& b : s.bodies) {
       e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << b.name;
-      e << YAML::Key << "shape" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << b.shape << YAML::Value;
-      if (b.shape == "box" || b.shape == "rectangle") vec(b.size);
-      else if (b.shape == "mesh")
-        e << YAML::BeginMap << YAML::Key << "file" << YAML::Value << b.mesh_file << YAML::Key << "scale" << YAML::Value
-          << b.mesh_scale << YAML::EndMap;
-      else if (b.shape == "cylinder")
-        e << YAML::BeginMap << YAML::Key << "radius" << YAML::Value << b.size[0] << YAML::Key << "length" << YAML::Value
-          << b.size[1] << YAML::EndMap;
-      else if (b.shape == "container") {
-        e << YAML::BeginMap << YAML::Key << "inner" << YAML::Value;
-        vec(std::vector<double>(b.size.begin(), b.size.end() - 1));
-        e << YAML::Key << "wall" << YAML::Value << b.size.back() << YAML::EndMap;
-      } else e << b.size[0];
-      e << YAML::EndMap;
+      shape(b);
       if (b.density > 0) e << YAML::Key << "density" << YAML::Value << b.density;
       else e << YAML::Key << "mass" << YAML::Value << b.mass;
       if (b.structure.mass > 0) {
@@ -1012,15 +1089,10 @@ std::string to_yaml(const Scene& s) {
       vec(b.position);
       e << YAML::Key << "velocity" << YAML::Value;
       vec(b.velocity);
-      if (s.dimension == 2) {
-        e << YAML::Key << "orientation" << YAML::Value << 2 * std::atan2(b.orientation[3], b.orientation[0]);
-        e << YAML::Key << "angular_velocity" << YAML::Value << b.angular_velocity[2];
-      } else {
-        e << YAML::Key << "orientation" << YAML::Value;
-        vec(b.orientation);
-        e << YAML::Key << "angular_velocity" << YAML::Value;
-        vec(b.angular_velocity);
-      }
+      orientation(b);
+      e << YAML::Key << "angular_velocity" << YAML::Value;
+      if (s.dimension == 2) e << b.angular_velocity[2];
+      else vec(b.angular_velocity);
       e << YAML::Key << "friction" << YAML::Value << b.friction;
       e << YAML::Key << "restitution" << YAML::Value << b.restitution;
       e << YAML::Key << "coupling" << YAML::Value << b.coupling;
@@ -1042,11 +1114,32 @@ std::string to_yaml(const Scene& s) {
     }
     e << YAML::EndSeq;
   }
+  if (!s.obstacles.empty()) {
+    if (s.dimension == 2 && s.bodies.empty()) e << YAML::Key << "depth" << YAML::Value << s.depth;
+    e << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
+    for (const auto& b : s.obstacles) {
+      e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << b.name;
+      shape(b);
+      e << YAML::Key << "position" << YAML::Value;
+      vec(b.position);
+      orientation(b);
+      e << YAML::Key << "friction" << YAML::Value << b.friction;
+      e << YAML::Key << "restitution" << YAML::Value << b.restitution;
+      e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
   if (!s.probes.empty()) {
     e << YAML::Key << "probes" << YAML::Value << YAML::BeginSeq;
     for (const auto& p : s.probes) {
       e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << p.name;
       e << YAML::Key << "kind" << YAML::Value << p.kind;
+      if (p.kind == "force" || p.kind == "contact") {
+        e << YAML::Key << "obstacle" << YAML::Value << p.obstacle;
+        if (!p.body.empty()) e << YAML::Key << "body" << YAML::Value << p.body;
+        e << YAML::EndMap;
+        continue;
+      }
       e << YAML::Key << "position" << YAML::Value;
       vec(p.position);
       if (!p.to.empty()) {

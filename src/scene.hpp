@@ -27,10 +27,13 @@ struct WaterBox {
 // A sensor sampled every step: `pressure` at a point (a kernel-weighted mean of the water's pressure,
 // as a sensor on a wall reads) or `water_level` over a point of the floor (height along -g).
 // A pressure probe with `to` reads the mean over the segment from `position` to `to` (a sensor's face).
+// `force` reads the water's force on an obstacle (N), `contact` the force the bodies' contacts put on it
+// (all bodies, or the one named in `body`); both three components per sample.
 struct Probe {
   std::string name, kind;
-  std::vector<double> position;
-  std::vector<double> to;  // empty: a point
+  std::vector<double> position;  // pressure, water_level
+  std::vector<double> to;        // empty: a point
+  std::string obstacle, body;    // force, contact
 };
 
 // A wave-absorbing zone (fluid/damping_zone.hpp): damping starts at the plane through `start` normal to
@@ -150,6 +153,9 @@ struct Scene {
   int coupling_iterations = 30;      // strong coupling: sub-iteration limit per step
   double depth = 1;                 // 2D: the depth (m) that gives bodies their mass and Bullet its shapes
   std::vector<BodySpec> bodies;
+  // Fixed obstacles (piers, walls, buildings): a name, a shape, position, orientation, friction and
+  // restitution; no mass, no motion (coupling "obstacle").
+  std::vector<BodySpec> obstacles;
 
   struct Output {
     std::string file;

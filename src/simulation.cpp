@@ -81,9 +81,9 @@ Simulation<Dim>::Simulation(const Scene& scene)
     });
   }
   add_tank_walls(particles_, tank, dx);
-  if (!scene.bodies.empty()) {
+  if (!scene.bodies.empty() || !scene.obstacles.empty()) {
     std::vector<RigidBodyInput> inputs;
-    for (const auto& b : scene.bodies) {
+    const auto input = [&](const BodySpec& b) {
       RigidBodyInput in;
       in.name = b.name, in.shape_name = b.shape, in.coupling = b.coupling, in.size = b.size, in.mesh = b.mesh;
       in.density = b.density, in.mass = b.mass, in.friction = b.friction, in.restitution = b.restitution;
@@ -105,8 +105,11 @@ Simulation<Dim>::Simulation(const Scene& scene)
         else in.structure_inertia = Vec3(b.structure.inertia[0], b.structure.inertia[1], b.structure.inertia[2]);
       }
       in.held_until = b.held_until;
-      inputs.push_back(in);
-    }
+      in.obstacle = b.coupling == "obstacle";
+      return in;
+    };
+    for (const auto& b : scene.bodies) inputs.push_back(input(b));
+    for (const auto& b : scene.obstacles) inputs.push_back(input(b));  // after the bodies, which keep their indices
     std::vector<bool> walls(2 * Dim);
     for (int w = 0; w < 2 * Dim; ++w) walls[w] = tank.wall[w];
     bodies_ = std::make_unique<RigidBodies<Dim>>(inputs, g, scene.depth, dx, tank.origin,
@@ -186,15 +189,28 @@ Simulation<Dim>::Simulation(const Scene& scene)
     par.shifting = scene.fluid.shifting;
     par.smagorinsky = scene.fluid.turbulence == "smagorinsky" ? scene.fluid.smagorinsky_constant : 0.0;
     par.body_reactions = bullet;
-    for (const auto& b : scene.bodies) par.container_bodies.push_back(b.shape == "container");
+    for (const auto& b : scene.bodies) par.walled_bodies.push_back(b.shape == "container");
+    par.walled_bodies.resize(scene.bodies.size() + scene.obstacles.size(), 1);  // obstacles are walls
     isph_ = std::make_unique<Isph<Dim>>(particles_, kernel_, par, skin);
     assemble_isph_stages();
     // Density and free surface of the initial state, for frame 0.
     isph_->neighbour_search();
     isph_->density_and_free_surface();
   }
-  for (const auto& probe : scene.probes) probe_points_.push_back(to_vec<Dim>(probe.position));
-  probe_values_.resize(probe_points_.size());
+  std::size_t columns = 0;
+  for (const auto& probe : scene.probes) {
+    const bool force = probe.kind == "force" || probe.kind == "contact";
+    probe_points_.push_back(force ? Vec<Dim>::Zero() : to_vec<Dim>(probe.position));
+    const auto index = [](const std::vector<BodySpec>& list, const std::string& name) {
+      for (std::size_t k = 0; k < list.size(); ++k)
+        if (list[k].name == name) return static_cast<int>(k);
+      return -1;
+    };
+    probe_obstacle_.push_back(force ? static_cast<int>(scene.bodies.size()) + index(scene.obstacles, probe.obstacle) : -1);
+    probe_body_.push_back(probe.body.empty() ? -1 : index(scene.bodies, probe.body));
+    columns += force ? 3 : 1;
+  }
+  probe_values_.resize(columns);
 }
 
 template <int Dim>
@@ -258,12 +274,27 @@ void Simulation<Dim>::assemble_isph_stages() {
             bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body());
             const double residual = bodies_->relax(particles_);
             coupling_iterations_ = k + 1;
+            coupling_residual_ = residual;
             if (residual <= tolerance) break;
-            if (k + 1 >= scene_.coupling_iterations)
+            if (!std::isfinite(residual))
               throw std::runtime_error(fmt::format(
-                  "strong coupling did not converge at t = {:.6g} s: body acceleration residual {:.3g} m/s^2 after "
-                  "{} sub-iterations; raise coupling_iterations or use coupling: bullet-explicit",
-                  time_, residual, k + 1));
+                  "strong coupling diverged at t = {:.6g} s: body '{}' has a non-finite acceleration residual after {} "
+                  "sub-iterations; use coupling: bullet-explicit for it, or a finer fluid.spacing",
+                  time_, bodies_->bodies()[bodies_->worst()].input.name, k + 1));
+            if (k + 1 >= scene_.coupling_iterations) {
+              // The step goes on with its best iterate, its pressure solved again, as implicit coupling
+              // codes go on at their limit, and the run says so at the end. (Water clipped at zero
+              // pressure in a film between a light body and a wall makes the map non-smooth, and
+              // neither relaxation nor Newton's steps always converge within the limit.)
+              const double best = bodies_->restore_best(particles_);
+              f.pressure_poisson_update_bodies();
+              f.pressure_poisson_solve();
+              f.pressure_acceleration();
+              bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body());
+              coupling_residual_ = best;
+              shortfall_.add(time_, best, bodies_->bodies()[bodies_->worst()].input.name);
+              break;
+            }
           }
         });
     add("corrector", "u = u* - dt grad P / rho0; x += dt u; clock advanced", [this, &f] {
@@ -382,7 +413,7 @@ void Simulation<Dim>::add_common_stages() {
     const int its = isph_ ? isph_->last_solve().iterations : 0;
     const double res = isph_ ? isph_->last_solve().relative_residual : 0.0;
     output_->record({time_, dt_, omp_get_wtime() - run_start_, kinetic_energy(), max_water_speed(particles_),
-                     water_volume(), its, res, coupling_iterations_});
+                     water_volume(), its, res, coupling_iterations_, coupling_residual_});
     if (bodies_) record_bodies();
     const double every = scene_.output.every;
     if (time_ >= next_frame_ - 1e-9 * every || time_ >= scene_.time.end - 1e-12) {
@@ -394,21 +425,31 @@ void Simulation<Dim>::add_common_stages() {
 
 template <int Dim>
 void Simulation<Dim>::declare_output(Output& out) const {
-  std::vector<std::string> probe_names;
-  for (const auto& probe : scene_.probes) probe_names.push_back(probe.name);
-  out.declare_probes(probe_names);
+  std::vector<Output::ProbeAttributes> probes;
+  for (const auto& probe : scene_.probes) {
+    const bool force = probe.kind == "force" || probe.kind == "contact";
+    probes.push_back({probe.name, probe.kind, force ? "N" : probe.kind == "pressure" ? "Pa" : "m", force ? 3u : 1u});
+  }
+  out.declare_probes(probes);
   if (isph_ && bodies_ && bodies_->any_strong()) out.declare_coupling();
   if (!bodies_) return;
-  std::vector<Output::BodyAttributes> attributes;
-  for (std::size_t k = 0; k < bodies_->bodies().size(); ++k) {
-    const auto& b = bodies_->bodies()[k];
-    const auto& spec = scene_.bodies[k];
+  const auto describe = [](const BodySpec& spec) {
     std::string shape = spec.shape + ": [";
     for (std::size_t i = 0; i < spec.size.size(); ++i) shape += fmt::format("{}{}", i ? ", " : "", spec.size[i]);
     shape += spec.shape == "cylinder" ? "] (radius, length)" : spec.shape == "sphere" || spec.shape == "circle" ? "] (radius)" : "]";
     if (spec.mesh)
       shape = fmt::format("mesh: {} (scale {}; {} triangles, extent [{}, {}, {}] m)", spec.mesh_file, spec.mesh_scale,
                           spec.mesh->triangles.size(), spec.size[0], spec.size[1], spec.size[2]);
+    return shape;
+  };
+  std::vector<std::pair<std::string, std::string>> obstacles;
+  for (const auto& o : scene_.obstacles) obstacles.emplace_back(o.name, describe(o));
+  out.declare_obstacles(obstacles, static_cast<int>(scene_.bodies.size()));
+  std::vector<Output::BodyAttributes> attributes;
+  for (std::size_t k = 0; k < scene_.bodies.size(); ++k) {  // the obstacles after them
+    const auto& b = bodies_->bodies()[k];
+    const auto& spec = scene_.bodies[k];
+    const std::string shape = describe(spec);
     // a passive solid's inertia is its particles' (per unit particle mass times the particle's mass)
     const Eigen::Matrix3d inertia = b.passive ? Eigen::Matrix3d(b.particle_inertia * (b.mass / b.particles))
                                               : Eigen::Matrix3d(b.inertia.asDiagonal());
@@ -423,7 +464,7 @@ void Simulation<Dim>::declare_output(Output& out) const {
 
 template <int Dim>
 void Simulation<Dim>::record_bodies() {
-  body_rows_.resize(bodies_->bodies().size());
+  body_rows_.resize(scene_.bodies.size());
   for (std::size_t b = 0; b < body_rows_.size(); ++b) {
     const auto& body = bodies_->bodies()[b];
     auto& row = body_rows_[b];
@@ -445,14 +486,23 @@ void Simulation<Dim>::sample_probes() {
   // Probes are the tank's instruments: in a moving tank they move and turn with it.
   const auto frame = tank_motion_.frame(time_);
   const Vec<Dim> up = frame.R * up_;
+  double* value = probe_values_.data();
   for (std::size_t q = 0; q < probe_points_.size(); ++q) {
+    const Probe& probe = scene_.probes[q];
+    if (probe_obstacle_[q] >= 0) {  // an obstacle's force, as the last step's coupling summed it (N)
+      const auto& obstacle = bodies_->bodies()[probe_obstacle_[q]];
+      const Vec3 f = probe.kind == "force"  ? obstacle.force
+                     : probe_body_[q] < 0 ? obstacle.contact_force
+                     : obstacle.contact_by_body.empty() ? Vec3::Zero()
+                                                        : obstacle.contact_by_body[probe_body_[q]];
+      for (int k = 0; k < 3; ++k) *value++ = f[k];
+      continue;
+    }
     const Vec<Dim> x = frame.to_world(probe_points_[q]);
-    probe_values_[q] = scene_.probes[q].kind == "water_level"
-                           ? probe_water_level(particles_, kernel_, x, up, probe_scratch_)
-                       : scene_.probes[q].to.empty()
-                           ? probe_pressure(particles_, kernel_, x)
-                           : probe_pressure_over(particles_, kernel_, x, frame.to_world(to_vec<Dim>(scene_.probes[q].to)),
-                                                 scene_.fluid.spacing);
+    *value++ = probe.kind == "water_level" ? probe_water_level(particles_, kernel_, x, up, probe_scratch_)
+               : probe.to.empty()          ? probe_pressure(particles_, kernel_, x)
+                                           : probe_pressure_over(particles_, kernel_, x, frame.to_world(to_vec<Dim>(probe.to)),
+                                                                 scene_.fluid.spacing);
   }
   if (output_) output_->record_probes(time_, probe_values_);
 }

@@ -4,6 +4,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "damping_zone.hpp"
 #include "isph.hpp"
@@ -20,6 +21,18 @@ namespace flotsam {
 struct RunProgress {
   double time, end, wall;
   std::size_t steps;
+};
+
+// The steps whose strong coupling reached coupling_iterations above its tolerance (they went on with
+// the last iterate), and the worst of them.
+struct CouplingShortfall {
+  std::size_t steps = 0;
+  double worst = 0, at = 0;  // the largest residual (m/s^2) and its time (s)
+  std::string body;          // whose it was
+  void add(double time, double residual, const std::string& name) {
+    ++steps;
+    if (residual > worst) worst = residual, at = time, body = name;
+  }
 };
 
 template <int Dim>
@@ -39,6 +52,7 @@ class Simulation {
   double dt() const { return dt_; }
   std::size_t steps() const { return steps_; }
   int coupling_iterations() const { return coupling_iterations_; }
+  const CouplingShortfall& coupling_shortfall() const { return shortfall_; }
   double wall_time() const { return wall_; }
   double smoothing_length() const { return kernel_.h(); }
   const std::vector<double>& probe_values() const { return probe_values_; }  // as last sampled
@@ -82,7 +96,9 @@ class Simulation {
   std::vector<DampingZone<Dim>> damping_zones_;
   TankMotion<Dim> tank_motion_;  // the tank's prescribed motion, if any
   std::vector<Vec<Dim>> probe_points_;
-  std::vector<double> probe_values_;
+  // force and contact probes: the obstacle's index among the bodies, and the body's (-1: all bodies)
+  std::vector<int> probe_obstacle_, probe_body_;
+  std::vector<double> probe_values_;  // every probe's columns, in order: 1 for a scalar, 3 for a force
   std::vector<std::uint32_t> probe_scratch_;
   std::vector<Output::BodyRow> body_rows_;
   Vec<Dim> up_ = Vec<Dim>::Zero();  // against gravity
@@ -93,6 +109,8 @@ class Simulation {
   double time_ = 0, dt_ = 0, next_frame_ = 0, wall_ = 0, run_start_ = 0;
   std::size_t steps_ = 0;
   int coupling_iterations_ = 0;  // sub-iterations of the last step's strong coupling
+  double coupling_residual_ = 0;  // and its last residual (m/s^2)
+  CouplingShortfall shortfall_;
 };
 
 // Calls f.template operator()<Dim>() with the scene's dimension.

@@ -86,8 +86,10 @@ TEST_CASE("scene errors name file, line, column and key", "[scene]") {
              Contains("scene.yaml:14:43: probes[0].position: component 0 (0.7 m) lies outside the tank, [0, 0.5] m"));
   CHECK_THAT(error_of(good + probe + "  - { name: P1, kind: water_level, position: [0.1, 0] }\n"),
              Contains("scene.yaml:15:13: probes[1].name: the name 'P1' is used twice"));
+  CHECK_THAT(error_of(good + replace(probe, "kind: pressure", "kind: flow")),
+             Contains("scene.yaml:14:23: probes[0].kind: expected one of: pressure, water_level, force, contact, got 'flow'"));
   CHECK_THAT(error_of(good + replace(probe, "kind: pressure", "kind: force")),
-             Contains("scene.yaml:14:23: probes[0].kind: expected one of: pressure, water_level, got 'force'"));
+             Contains("scene.yaml:14:5: probes[0].obstacle: required key is missing"));
   // damping zones: outside the tank, too short, a rate that is not positive, a missing end
   const std::string zone = "\ndamping_zones:\n  - { start: [0.4, 0], end: [0.5, 0], rate: 20 }\n";
   CHECK(error_of(good + zone).empty());

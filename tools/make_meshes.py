@@ -1,10 +1,12 @@
 #!/usr/bin/python3
-"""Writes the debris meshes of scenes/meshes/: a car-like body (binary STL) and a log (OBJ).
+"""Writes the meshes of scenes/meshes/: a car-like body (binary STL), a log (OBJ), and a bridge pier (binary STL).
 
 Both are closed, outward-oriented surfaces in metres, at the scale of a laboratory flume (1:10):
   car.stl  0.40 m long (x), 0.18 m wide (y), 0.15 m high (z): a side profile with bonnet, cabin
            and boot, extruded across its width; the origin is on the ground under its middle.
   log.obj  a 12-sided prism, 0.08 m across and 0.40 m long along x, its origin at its centre.
+  pier.stl a bridge pier for obstacles: a vertical prism of stadium section (round nose and tail),
+           0.20 m long (x, along the flow), 0.08 m wide (y), 0.40 m high (z); origin under its middle.
 
   /usr/bin/python3 tools/make_meshes.py [--out scenes/meshes]
 """
@@ -65,9 +67,9 @@ def extrude(profile, width):
     return vertices, triangles
 
 
-def write_binary_stl(path, vertices, triangles):
+def write_binary_stl(path, vertices, triangles, header):
     with open(path, "wb") as f:
-        f.write(b"flotsam car-like debris, metres".ljust(80, b" "))
+        f.write(("flotsam " + header + ", metres").encode().ljust(80, b" "))
         f.write(struct.pack("<I", len(triangles)))
         for t in triangles:
             p = [vertices[i] for i in t]
@@ -96,6 +98,21 @@ def write_log_obj(path, radius=0.04, length=0.40, sides=12):
             f.write("f %d %d %d %d\n" % (a, b, sides + b, sides + a))
 
 
+def pier(length=0.20, width=0.08, height=0.40, arc=8):
+    """A stadium section in (x, y), swept up z from 0 to height."""
+    r, half = width / 2, length / 2 - width / 2
+    section = []
+    for end, c in ((1, half), (-1, -half)):  # counter-clockwise: the nose at +x, then the tail
+        for k in range(arc + 1):
+            a = -math.pi / 2 + math.pi * k / arc + (0 if end > 0 else math.pi)
+            section.append((c + r * math.cos(a), r * math.sin(a)))
+    vertices, triangles = extrude(section, height)  # (x, sweep, y): sweep the section over its third axis
+    vertices = [(x, y, s + height / 2) for x, s, y in vertices]  # the sweep becomes z, from 0 up
+    if signed_volume(vertices, triangles) < 0:  # swapping two axes mirrors the surface
+        triangles = [(a, c, b) for a, b, c in triangles]
+    return vertices, triangles
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default=os.path.join(os.path.dirname(__file__), "..", "scenes", "meshes"))
@@ -105,9 +122,12 @@ def main():
     profile = [(-0.20, 0.02), (0.20, 0.02), (0.20, 0.07), (0.16, 0.09), (0.08, 0.09), (0.04, 0.15),
                (-0.10, 0.15), (-0.14, 0.09), (-0.20, 0.08)]
     vertices, triangles = extrude(profile, 0.18)
-    write_binary_stl(os.path.join(args.out, "car.stl"), vertices, triangles)
+    write_binary_stl(os.path.join(args.out, "car.stl"), vertices, triangles, "car-like debris")
     write_log_obj(os.path.join(args.out, "log.obj"))
     print("car.stl: %d triangles, %.5f m^3; log.obj written to %s" % (len(triangles), signed_volume(vertices, triangles), args.out))
+    vertices, triangles = pier()
+    write_binary_stl(os.path.join(args.out, "pier.stl"), vertices, triangles, "bridge pier")
+    print("pier.stl: %d triangles, %.5f m^3" % (len(triangles), signed_volume(vertices, triangles)))
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Render frames of a flotsam run to PNG: water coloured by pressure or speed, walls in grey, bodies in
-brown.
+brown, obstacles in dark grey.
 
 usage: render_frame.py RUN.h5 [--frame N|-1] [--color pressure|speed] [-o OUT.png]
        render_frame.py RUN.h5 --sequence DIR [--color ...]     every frame, DIR/frame_NNNNNN.png
@@ -36,6 +36,12 @@ def render(f, name, color, out):
         model = model.decode()
     v = 2 if dim == 3 else 1
     water, wall, body = kind == 0, kind == 1, (kind == 2) | (kind == 3)  # 3: a passive solid's particles
+    obstacle = np.zeros(len(x), dtype=bool)
+    if "obstacles" in f and "body" in fr:  # an obstacle's particles carry its index after the bodies'
+        index = fr["body"][:]
+        for g in f["obstacles"].values():
+            obstacle |= index == int(g.attrs["body_index"])
+        body &= ~obstacle
     lo, hi = x.min(axis=0), x.max(axis=0)
     w_in, h_in = hi[0] - lo[0], hi[v] - lo[v]
     fig_w = 8.0
@@ -47,6 +53,8 @@ def render(f, name, color, out):
     sc = ax.scatter(x[water, 0], x[water, v], s=s, c=c[water], cmap="viridis", linewidths=0)
     if body.any():
         ax.scatter(x[body, 0], x[body, v], s=s, c="#8c4a1c", marker="s", linewidths=0)
+    if obstacle.any():
+        ax.scatter(x[obstacle, 0], x[obstacle, v], s=s, c="0.25", marker="s", linewidths=0)
     fig.colorbar(sc, ax=ax, label=label, shrink=0.8)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
