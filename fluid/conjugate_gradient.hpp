@@ -8,9 +8,10 @@ namespace flotsam {
 
 class ConjugateGradient final : public PressureSolver {
  public:
-  // two_level: the two-level preconditioner (two_level_preconditioner.hpp) instead of Jacobi
-  ConjugateGradient(double tolerance, int max_iterations, bool two_level = false)
-      : tolerance_(tolerance), max_iterations_(max_iterations), two_level_(two_level) {}
+  // two_level: the two-level preconditioner (two_level_preconditioner.hpp) instead of Jacobi; additive:
+  // its additive form
+  ConjugateGradient(double tolerance, int max_iterations, bool two_level = false, bool additive = false)
+      : tolerance_(tolerance), max_iterations_(max_iterations), two_level_(two_level), coarse_(additive) {}
   SolveReport solve(const SystemMatrix& A, const std::vector<double>& b,
                     std::vector<double>& x) override;
 

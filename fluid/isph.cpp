@@ -19,11 +19,13 @@ Isph<Dim>::Isph(Particles<Dim>& particles, const Kernel<Dim>& kernel,
       kernel_(kernel),
       par_(par),
       dx_(std::pow(particles.volume, 1.0 / Dim)),
+      // trapped: fewer than half a corner's (2D: 1 to 3 particles; 3D: 1 to 9)
+      trapped_(corner_water_count(kernel, std::pow(particles.volume, 1.0 / Dim)) / 2),
       neighbours_(kernel.support(), skin) {
   if (par.solver == PressureSolverType::cholmod)
     solver_ = std::make_unique<CholmodSolver>();
   else
-    solver_ = std::make_unique<ConjugateGradient>(par.tolerance, par.max_iterations, par.two_level);
+    solver_ = std::make_unique<ConjugateGradient>(par.tolerance, par.max_iterations, par.two_level, par.additive);
   ppe_.set_walled_bodies(par.walled_bodies);
 }
 
@@ -39,8 +41,8 @@ void Isph<Dim>::particle_shifting(double last_dt) {
 
 template <int Dim>
 void Isph<Dim>::density_and_free_surface() {
-  summation_density(p_, neighbours_, kernel_);
-  mark_free_surface(p_, par_.rho0, par_.beta);
+  summation_density(p_, neighbours_, kernel_, &fluid_count_);
+  mark_free_surface(p_, par_.rho0, par_.beta, &fluid_count_, trapped_);
   gradient_correction(p_, neighbours_, kernel_, correction_);
   ppe_.set_free_surface_pressure(p_, neighbours_, kernel_, correction_, dx_);
 }
@@ -124,6 +126,12 @@ void Isph<Dim>::pressure_acceleration() {
     if (is_fluid(p_.kind[i]))  // applied in advance(); a solid's particle: over its body's density
       pressure_acceleration_[i] =
           -pressure_gradient(p_, neighbours_, kernel_, correction_[i], i) / p_.material_density[i];
+  pressure_reactions();
+}
+
+template <int Dim>
+void Isph<Dim>::pressure_reactions() {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
   if (par_.body_reactions) {
     // The water's pressure on the body: the symmetric pair form, -m c (P_i + P_j) grad_j W_ji per pair,
     // whose sum over the body is the discrete surface integral of the pressure (buoyancy included). The

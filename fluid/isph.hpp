@@ -26,6 +26,7 @@ struct IsphParameters {
   double beta = 0.95;                 // free surface where rho < beta rho0
   PressureSolverType solver = PressureSolverType::cg;
   bool two_level = true;              // cg: the two-level preconditioner, else Jacobi
+  bool additive = false;              // the two-level preconditioner's additive form
   double tolerance = 1e-6;            // relative residual of the pressure system
   int max_iterations = 2000;
   TimeStepLimits time_step;
@@ -52,6 +53,7 @@ class Isph {
   void pressure_poisson_solve();  // throws if the solve does not converge
   void corrector(double dt);      // u = u* - dt grad P / rho0;  x += dt u: the two below
   void pressure_acceleration();   // -grad P / rho0 of the water (and the reactions on the bodies)
+  void pressure_reactions();      // the reactions on the bodies only (a strong coupling's sub-iterations)
   void advance(double dt);        // u += dt a, free-surface impermeability, x += dt u
 
   const SolveReport& last_solve() const { return last_solve_; }
@@ -71,6 +73,8 @@ class Isph {
   Kernel<Dim> kernel_;
   IsphParameters<Dim> par_;
   double dx_;  // particle spacing, V^(1/Dim)
+  int trapped_;  // water with fewer fluid particles than this about it is trapped (sph.hpp)
+  std::vector<std::uint16_t> fluid_count_;  // fluid particles within each one's support
   NeighbourList<Dim> neighbours_;
   PressurePoisson<Dim> ppe_;
   std::unique_ptr<PressureSolver> solver_;

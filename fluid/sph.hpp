@@ -48,27 +48,69 @@ inline double density_weight(const Particles<Dim>& p, std::size_t i, std::size_t
 // as fluid) over all its neighbours (water, walls, bodies), in units of the water's particle mass: a
 // number density. Walls keep the reference density they were given: nothing reads theirs, and they are
 // most of the particles of a tank.
+// With fluid_count, also how many fluid particles (itself included) each one has within the support
+// when it lies between two solids (particles of two bodies, or of a body and the tank's walls); the
+// largest count otherwise.
 template <int Dim>
-void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k) {
+void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
+                       std::vector<std::uint16_t>* fluid_count = nullptr) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   const double self = k.W(0.0);
+  if (fluid_count) fluid_count->resize(p.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!is_fluid(p.kind[i])) continue;
     double sum = self;
-    for_each_neighbour(p, nl, i, [&](std::uint32_t, const Vec<Dim>&, double r) { sum += k.W(r); });
+    unsigned fluid = 1;
+    constexpr std::int64_t none = -2;  // solids: a body's index, or -1 for the tank's walls
+    std::int64_t solid = none;
+    bool between = false;
+    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>&, double r) {
+      sum += k.W(r);
+      if (is_fluid(p.kind[j])) {
+        ++fluid;
+        return;
+      }
+      const std::int64_t id = p.kind[j] == ParticleKind::wall ? -1 : p.body[j];
+      if (solid == none) solid = id;
+      else between = between || id != solid;
+    });
     p.density[i] = p.mass * sum;
+    if (fluid_count) (*fluid_count)[i] = between ? static_cast<std::uint16_t>(std::min(fluid, 65535u)) : 65535;
   }
+}
+
+// How many sites of the lattice a particle in a corner of the tank (dx/2 from every wall) has within
+// the support, itself included: the least water that fills its walls' corners gives a particle
+// (2D 8, 3D 20 at h = 1.3 dx).
+template <int Dim>
+int corner_water_count(const Kernel<Dim>& k, double dx) {
+  const int n = static_cast<int>(std::ceil(k.support() / dx));
+  int count = 0;
+  Eigen::Matrix<int, Dim, 1> i = Eigen::Matrix<int, Dim, 1>::Zero();
+  for (;;) {
+    if (dx * i.template cast<double>().norm() < k.support()) ++count;
+    int d = 0;
+    while (d < Dim && ++i[d] > n) i[d++] = 0;
+    if (d == Dim) break;
+  }
+  return count;
 }
 
 // Free surface: a water particle whose summation density falls below beta * rho0 is missing part of
 // its kernel support, so it lies on the surface (or is spray); its pressure is set to 0 there.
+// With fluid_count: so is water trapped between two solids that leave it no room, with fewer fluid
+// particles about it than `trapped` (a particle or two squeezed into a gap between a body and a wall
+// or another body; water by one wall or in a corner of the tank has more). Walled in, it has the bulk's density, and the pressure that would keep it incompressible as
+// the gap closed reached 6e8 Pa in the 2D flood and pushed two boxes apart with 1e6 N.
 template <int Dim>
-void mark_free_surface(Particles<Dim>& p, double rho0, double beta) {
+void mark_free_surface(Particles<Dim>& p, double rho0, double beta,
+                       const std::vector<std::uint16_t>* fluid_count = nullptr, int trapped = 0) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)
-    p.free_surface[i] = is_fluid(p.kind[i]) && p.density[i] < beta * rho0;
+    p.free_surface[i] = is_fluid(p.kind[i]) && (p.density[i] < beta * rho0 ||
+                                                (fluid_count && (*fluid_count)[i] < trapped));
 }
 
 // Predictor acceleration of the water: nu lap(u) + g. Walls enter with their own velocity (no slip).

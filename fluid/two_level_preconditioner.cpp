@@ -16,7 +16,7 @@ struct TwoLevelPreconditioner::Impl {
   Eigen::VectorXd rc, ec;
 };
 
-TwoLevelPreconditioner::TwoLevelPreconditioner() : impl_(std::make_unique<Impl>()) {}
+TwoLevelPreconditioner::TwoLevelPreconditioner(bool additive) : impl_(std::make_unique<Impl>()), additive_(additive) {}
 TwoLevelPreconditioner::~TwoLevelPreconditioner() = default;
 
 bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
@@ -103,6 +103,16 @@ void TwoLevelPreconditioner::apply(const SystemMatrix& A, const std::vector<doub
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
     for (std::ptrdiff_t i = 0; i < n; ++i) t_[i] = r[i] - t_[i];
   };
+  if (additive_) {  // z = S r + P A_c^-1 P^T r: no product with A
+    Eigen::VectorXd& rc = impl_->rc;
+    rc.setZero();
+    for (std::ptrdiff_t i = 0; i < n; ++i) rc[aggregate_[i]] += r[i];
+    impl_->ec = impl_->llt.solve(rc);
+    const Eigen::VectorXd& ec = impl_->ec;
+#pragma omp parallel for schedule(static) if (n > parallel_rows)
+    for (std::ptrdiff_t i = 0; i < n; ++i) z[i] = omega * r[i] / A.diagonal[i] + ec[aggregate_[i]];
+    return;
+  }
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
   for (std::ptrdiff_t i = 0; i < n; ++i) z[i] = omega * r[i] / A.diagonal[i];
   residual();

@@ -7,6 +7,9 @@
 // One application is a symmetric V-cycle: z = S r; z += P A_c^-1 P^T (r - A z); z += S (r - A z),
 // S = omega D^-1, so the preconditioner is symmetric positive definite and CG applies. The second
 // residual is the first less (A P) e_c, with A P kept from the set-up: one product with A per cycle.
+// Additive: z = S r + P A_c^-1 P^T r, symmetric too and without the product; CG then takes about twice
+// the iterations, each a product with A cheaper (docs/performance.md: 14 % less wall time on the 3D
+// flood, whose pressure system has 160 000 rows and 72 neighbours per row).
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -18,7 +21,7 @@ namespace flotsam {
 
 class TwoLevelPreconditioner {
  public:
-  TwoLevelPreconditioner();
+  explicit TwoLevelPreconditioner(bool additive = false);
   ~TwoLevelPreconditioner();
   // Aggregates and the coarse factorisation for A; false if the coarse matrix is not positive definite.
   bool setup(const SystemMatrix& A);
@@ -35,6 +38,7 @@ class TwoLevelPreconditioner {
   std::vector<double> ap_value_;
   std::vector<double> t_;
   std::size_t coarse_ = 0;
+  bool additive_;
 };
 
 }  // namespace flotsam

@@ -8,8 +8,9 @@
 # its timing is in docs/performance.md, its frames in docs/validation.md (flood).
 name: flood-3d
 dimension: 3
-fluid: { model: isph, spacing: 0.014 }
+fluid: { model: isph, spacing: 0.014, pressure_poisson: { preconditioner: two_level_additive } }
 time: { end: 2.0 }
+coupling_tolerance: 0.01   # 0.1 m/s^2: two sub-iterations a step instead of three (docs/performance.md)
 tank: { size: [3.2, 1.0, 0.8], walls: [left, right, front, back, bottom] }
 water:
   - box: { min: [0, 0, 0], max: [0.8, 1.0, 0.5] }

@@ -555,7 +555,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
     Map ppe(c, fluid["pressure_poisson"], "fluid.pressure_poisson");
     auto& p = s.fluid.pressure_poisson;
     p.solver = choice(ppe, "solver", {"cg", "cholmod"}, "cg");
-    p.preconditioner = choice(ppe, "preconditioner", {"two_level", "jacobi"}, "two_level");
+    p.preconditioner = choice(ppe, "preconditioner", {"two_level", "two_level_additive", "jacobi"}, "two_level");
     p.relaxation = number(ppe, "relaxation", "the relaxation coefficient alpha", {0.0, 1.0}, p.relaxation);
     p.tolerance = number(ppe, "tolerance", "the relative residual", {0.0, 1e-2, true, false}, p.tolerance);
     p.max_iterations = integer(ppe, "max_iterations", "the iteration limit", 1, 1000000, p.max_iterations);

@@ -181,7 +181,8 @@ Simulation<Dim>::Simulation(const Scene& scene)
     par.alpha = scene.fluid.pressure_poisson.relaxation;
     par.beta = scene.fluid.free_surface_threshold;
     par.solver = scene.fluid.pressure_poisson.solver == "cholmod" ? PressureSolverType::cholmod : PressureSolverType::cg;
-    par.two_level = scene.fluid.pressure_poisson.preconditioner == "two_level";
+    par.two_level = scene.fluid.pressure_poisson.preconditioner != "jacobi";
+    par.additive = scene.fluid.pressure_poisson.preconditioner == "two_level_additive";
     par.tolerance = scene.fluid.pressure_poisson.tolerance;
     par.max_iterations = scene.fluid.pressure_poisson.max_iterations;
     par.time_step.cfl = scene.time.cfl;
@@ -250,6 +251,8 @@ void Simulation<Dim>::assemble_isph_stages() {
                                      ? "sparse Cholesky (CHOLMOD)"
                                      : scene_.fluid.pressure_poisson.preconditioner == "two_level"
                                            ? "CG with the two-level preconditioner (Jacobi, aggregates by CHOLMOD), warm-started"
+                                     : scene_.fluid.pressure_poisson.preconditioner == "two_level_additive"
+                                           ? "CG with the additive two-level preconditioner (Jacobi + aggregates by CHOLMOD), warm-started"
                                            : "Jacobi-preconditioned CG, warm-started";
   if (bodies_ && bodies_->any_strong()) {
     // The body's acceleration enters the pressure solve through its particles' wall condition, and the
@@ -270,7 +273,7 @@ void Simulation<Dim>::assemble_isph_stages() {
             else
               f.pressure_poisson_update_bodies();
             f.pressure_poisson_solve();
-            f.pressure_acceleration();
+            f.pressure_reactions();  // the water's own pressure acceleration once, in the corrector
             bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body());
             const double residual = bodies_->relax(particles_);
             coupling_iterations_ = k + 1;
@@ -289,7 +292,7 @@ void Simulation<Dim>::assemble_isph_stages() {
               const double best = bodies_->restore_best(particles_);
               f.pressure_poisson_update_bodies();
               f.pressure_poisson_solve();
-              f.pressure_acceleration();
+              f.pressure_reactions();
               bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body());
               coupling_residual_ = best;
               shortfall_.add(time_, best, bodies_->bodies()[bodies_->worst()].input.name);
@@ -298,7 +301,7 @@ void Simulation<Dim>::assemble_isph_stages() {
           }
         });
     add("corrector", "u = u* - dt grad P / rho0; x += dt u; clock advanced", [this, &f] {
-      f.advance(dt_);
+      f.corrector(dt_);
       time_ += dt_;
       ++steps_;
     });

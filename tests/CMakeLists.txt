@@ -52,3 +52,26 @@ endif()
 if(DEBIAN_PYTHON)
   add_test(NAME angle_decay_tool_self_test COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/angle_decay.py --self-test)
 endif()
+
+# The coupling tool's table of the obstacles' forces, on the flood (a short run).
+if(DEBIAN_PYTHON)
+  add_test(NAME compare_coupling_tool_forces COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/compare_coupling.py
+    ${PROJECT_SOURCE_DIR}/scenes/flood_2d.yaml --flotsam $<TARGET_FILE:flotsam>
+    --out ${CMAKE_CURRENT_BINARY_DIR}/compare_coupling_flood --set time.end=0.01 --set output.every=0.005)
+  set_tests_properties(compare_coupling_tool_forces PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+    PASS_REGULAR_EXPRESSION "\\| wall_force \\| koshizuka-oka \\| [0-9.e+-]+ \\|")
+endif()
+
+# tools/render_sequence.py: a PNG per frame of a 2D run and of a 3D one (matplotlib's view where
+# ParaView is not installed).
+if(DEBIAN_PYTHON)
+  add_test(NAME render_runs COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=1 sh -c
+    "$<TARGET_FILE:flotsam> run ${PROJECT_SOURCE_DIR}/scenes/flood_2d.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/render_2d.h5 --set time.end=0.004 --set output.every=0.002 && $<TARGET_FILE:flotsam> run ${PROJECT_SOURCE_DIR}/scenes/flood_3d.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/render_3d.h5 --set fluid.spacing=0.03 --set time.end=0.004 --set output.every=0.002")
+  set_tests_properties(render_runs PROPERTIES FIXTURES_SETUP render_files)
+  add_test(NAME render_sequence_2d COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/render_sequence.py
+    ${CMAKE_CURRENT_BINARY_DIR}/render_2d.h5 -o ${CMAKE_CURRENT_BINARY_DIR}/render_2d)
+  add_test(NAME render_sequence_3d COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/render_sequence.py
+    ${CMAKE_CURRENT_BINARY_DIR}/render_3d.h5 -o ${CMAKE_CURRENT_BINARY_DIR}/render_3d --renderer matplotlib)
+  set_tests_properties(render_sequence_2d render_sequence_3d PROPERTIES FIXTURES_REQUIRED render_files
+    PASS_REGULAR_EXPRESSION "3 frames -> ")
+endif()

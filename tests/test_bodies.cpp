@@ -176,6 +176,31 @@ probes:
   CHECK(steepest < 0.01);
 }
 
+// A strong coupling held to one sub-iteration cannot converge while the box plunges: each such step
+// goes on with its best iterate (its pressure solved again), is counted, and the run is not stopped.
+TEST_CASE("a strong coupling that reaches its limit goes on with its best iterate and says so", "[bodies]") {
+  const char* text = R"(name: limit
+dimension: 2
+fluid: { model: isph, spacing: 0.01 }
+time: { end: 0.05 }
+tank: { size: [0.6, 0.5] }
+water:
+  - box: { min: [0, 0], max: [0.6, 0.3] }
+coupling_iterations: 1
+bodies:
+  - { name: box, shape: { rectangle: [0.2, 0.1] }, density: 500, position: [0.3, 0.35] }
+)";
+  Simulation<2> sim(load_scene_text(text, "limit.yaml"));
+  sim.run(nullptr);
+  const auto& c = sim.coupling_shortfall();
+  CHECK(sim.time() == Approx(0.05));
+  CHECK(c.steps > 0);
+  CHECK(c.steps <= sim.steps());
+  CHECK(c.body == "box");
+  CHECK(c.worst > 1e-3 * 9.81);
+  CHECK(std::isfinite(sim.bodies()->bodies()[0].state.position.y()));
+}
+
 // Archimedes after a drop (issue 4): the same box released with its bottom at the surface of water 0.3 m
 // deep in a 0.6 m tank plunges, heaves and comes to rest. Its displaced 0.01 m^2 raises the level by
 // 0.0167 m, so at rest its centre is at 0.3167 m. The drop sends waves to the ends, where damping zones take

@@ -74,6 +74,36 @@ TEST_CASE("a fixed obstacle under water takes Archimedes' force", "[obstacles]")
   CHECK(block.state.velocity.norm() == 0);
 }
 
+// A pier standing on the floor under 0.1 m of still water is pressed down by rho g 0.1 m over its top,
+// and evenly from both sides. Measured (dx = 0.02 m, 0.2-0.3 s): -59.03 N against -58.86 N, sideways
+// below 0.05 N.
+TEST_CASE("a fixed pier standing in still water is pressed down by the water over it", "[obstacles]") {
+  const std::string text = R"(
+name: pier
+dimension: 2
+fluid: { model: isph, spacing: 0.02 }
+time: { end: 0.3 }
+tank: { size: [0.6, 0.6] }
+water:
+  - box: { min: [0, 0], max: [0.6, 0.4] }
+obstacles:
+  - { name: pier, shape: { rectangle: [0.06, 0.3] }, position: [0.45, 0.15] }
+output: { file: "" }
+)";
+  Simulation<2> sim(load_scene_text(text, "pier.yaml"));
+  const auto& pier = sim.bodies()->bodies().back();
+  double fx = 0, fy = 0;
+  int n = 0;
+  while (sim.time() < 0.3 - 1e-12) {
+    sim.step();
+    if (sim.time() < 0.2) continue;
+    fx += pier.force.x(), fy += pier.force.y(), ++n;
+  }
+  const double expected = -1000 * 9.81 * 0.1 * 0.06;
+  CHECK(fy / n == Approx(expected).epsilon(0.02));
+  CHECK(std::abs(fx / n) < 0.01 * std::abs(expected));
+}
+
 // Bullet's contacts on a static obstacle, per body: a body at rest presses with its weight; a body
 // sliding on it pulls it along with mu m g (the contact's coefficient is the product of both sides',
 // the obstacle's 1 by default) until it stops, at v0 / (mu g).

@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -157,4 +158,68 @@ output: { every: 0.005 }
   body.read(index.data(), H5::PredType::NATIVE_INT32);
   CHECK(static_cast<std::size_t>(std::count(index.begin(), index.end(), 0)) == body_particles);
   CHECK(static_cast<std::size_t>(std::count(index.begin(), index.end(), -1)) == n - body_particles);
+}
+
+// An obstacle: /obstacles/<name> with its body index in the frames, and its force and contact probes
+// as T x 3 tables beside a scalar probe, with kind and unit attributes.
+TEST_CASE("HDF5 output of obstacles and vector probes", "[output][obstacles]") {
+  const auto dir = std::filesystem::temp_directory_path() / "flotsam_test_output";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "obstacles.h5").string();
+  const char* text = R"(name: out
+dimension: 2
+fluid: { model: isph, spacing: 0.02 }
+time: { end: 0.01 }
+tank: { size: [0.6, 0.6] }
+water:
+  - box: { min: [0, 0], max: [0.6, 0.4] }
+bodies:
+  - { name: c, shape: { circle: 0.05 }, density: 1500, position: [0.2, 0.2] }
+obstacles:
+  - { name: pier, shape: { rectangle: [0.06, 0.3] }, position: [0.45, 0.15] }
+probes:
+  - { name: floor, kind: pressure, position: [0.3, 0] }
+  - { name: push, kind: force, obstacle: pier }
+  - { name: hits, kind: contact, obstacle: pier, body: c }
+output: { every: 0.005 }
+)";
+  const Scene scene = load_scene_text(text, "out.yaml");
+  std::size_t steps = 0, obstacle_particles = 0;
+  {
+    Simulation<2> sim(scene);
+    RunAttributes attr{"test", to_yaml(scene), "isph", 2, 1000.0, scene.fluid.spacing, sim.smoothing_length(), scene.gravity};
+    Output out(path, attr, scene.output.fields);
+    sim.declare_output(out);
+    sim.run(&out);
+    steps = sim.steps();
+    obstacle_particles = sim.bodies()->bodies()[1].particles;
+  }
+  H5::H5File f(path, H5F_ACC_RDONLY);
+  CHECK(!f.exists("/bodies/pier"));
+  H5::Group g = f.openGroup("/obstacles/pier");
+  CHECK(string_attribute(g, "shape") == "rectangle: [0.06, 0.3]");
+  int index = -1;
+  g.openAttribute("body_index").read(H5::PredType::NATIVE_INT, &index);
+  CHECK(index == 1);
+  H5::DataSet body = f.openDataSet("/frames/000000/body");
+  hsize_t n = 0;
+  body.getSpace().getSimpleExtentDims(&n);
+  std::vector<std::int32_t> of(n);
+  body.read(of.data(), H5::PredType::NATIVE_INT32);
+  CHECK(static_cast<std::size_t>(std::count(of.begin(), of.end(), 1)) == obstacle_particles);
+  for (const char* name : {"push", "hits"}) {
+    H5::DataSet v = f.openDataSet(std::string("/probes/") + name + "/value");
+    CHECK(v.getSpace().getSimpleExtentNdims() == 2);
+    hsize_t dims[2] = {0, 0};
+    v.getSpace().getSimpleExtentDims(dims);
+    CHECK(dims[0] == steps + 1);
+    CHECK(dims[1] == 3);
+    CHECK(string_attribute(f.openGroup(std::string("/probes/") + name), "unit") == "N");
+  }
+  f.openDataSet("/probes/floor/value").getSpace().getSimpleExtentDims(&n);
+  CHECK(f.openDataSet("/probes/floor/value").getSpace().getSimpleExtentNdims() == 1);
+  CHECK(n == steps + 1);
+  CHECK(string_attribute(f.openGroup("/probes/floor"), "unit") == "Pa");
+  f.openDataSet("/stats/coupling_residual").getSpace().getSimpleExtentDims(&n);
+  CHECK(n == steps);
 }

@@ -8,8 +8,10 @@ Each run is `flotsam run SCENE --set coupling=C` (the scene-level default; a bod
 coupling keeps it, and the table says so). The first coupling is the reference: the others' trajectories
 are interpolated onto its steps over the time they share. Writes DIR/NAME-coupling.md (the table: final
 pose, largest and RMS distance of each body's centre from the reference's and of its turn, run time,
-steps) and DIR/NAME-coupling.png (the trajectories), and prints the table. A run that stops (an unstable
-explicit hand-off, say) is compared up to its last good step and its message is kept.
+steps) and DIR/NAME-coupling.png (the trajectories), and prints the table. A scene with obstacles gets a
+second table: each force and contact probe's peak magnitude, its time and its impulse (the integral of
+the force over the run) per coupling. A run that stops (an unstable explicit hand-off, say) is compared
+up to its last good step and its message is kept.
 """
 import argparse
 import os
@@ -66,7 +68,11 @@ def read(path):
             bodies[name] = dict(time=g["time"][:], position=g["position"][:], orientation=g["orientation"][:],
                                 coupling=g.attrs["coupling"].decode() if isinstance(g.attrs["coupling"], bytes)
                                 else str(g.attrs["coupling"]))
-    return dict(dim=dim, steps=steps, wall=sim_wall, end=end, bodies=bodies)
+        forces = {}  # the obstacles' force and contact probes: T x 3 values
+        for pname, g in f["probes"].items() if "probes" in f else []:
+            if g["value"].ndim == 2:
+                forces[pname] = dict(time=g["time"][:], value=g["value"][:])
+    return dict(dim=dim, steps=steps, wall=sim_wall, end=end, bodies=bodies, forces=forces)
 
 
 def interp_rows(t, tt, a):
@@ -123,6 +129,19 @@ def main():
                          f"{np.degrees(turn(b['orientation'][-1:]))[0]:.2f} | {d.max():.4f} | "
                          f"{np.sqrt(np.mean(d ** 2)):.4f} | {dq.max():.2f} | {r['steps']} | {r['process_wall']:.1f} | "
                          f"{r['end']:.4g} |")
+    if ref["forces"]:
+        lines += ["", "| probe | coupling | peak force (N) | at t (s) | impulse (N s) | impulse's x, y, z (N s) |",
+                  "|---|---|---|---|---|---|"]
+        for probe in ref["forces"]:
+            for c in couplings:
+                fp = runs[c]["forces"].get(probe)
+                if fp is None or len(fp["time"]) < 2:
+                    continue
+                size = np.linalg.norm(fp["value"], axis=1)
+                k = int(np.argmax(size))
+                impulse = np.trapz(fp["value"], fp["time"], axis=0)
+                lines.append(f"| {probe} | {c} | {size[k]:.4g} | {fp['time'][k]:.4f} | {np.linalg.norm(impulse):.4g} | "
+                             f"[{', '.join(f'{v:.4g}' for v in impulse)}] |")
     for c in couplings:
         if runs[c]["stopped"]:
             notes.append(f"- {c} stopped: {runs[c]['stopped']}")

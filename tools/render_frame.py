@@ -2,7 +2,8 @@
 """Render frames of a flotsam run to PNG: water coloured by pressure or speed, walls in grey, bodies in
 brown, obstacles in dark grey.
 
-usage: render_frame.py RUN.h5 [--frame N|-1] [--color pressure|speed] [-o OUT.png]
+usage: render_frame.py RUN.h5 [--frame N|-1] [--color pressure|speed] [--vmax V] [--top Z] [-o OUT.png]
+       render_frame.py RUN.h5 --times 0.5 0.75 1.0 [-o OUT.png]   panels of the frames nearest those times
        render_frame.py RUN.h5 --sequence DIR [--color ...]     every frame, DIR/frame_NNNNNN.png
 3D runs are shown as a projection on the x-z plane.
 """
@@ -18,10 +19,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
-def render(f, name, color, out):
+def frame_data(f, name, color):
     fr = f["frames"][name]
-    dim = int(f.attrs["dimension"])
-    dx = float(f.attrs["spacing"])
     x = fr["position"][:]
     kind = fr["kind"][:] if "kind" in fr else np.zeros(len(x), dtype=np.uint8)
     if color == "pressure":
@@ -30,11 +29,6 @@ def render(f, name, color, out):
         c, label = fr["pressure"][:], "pressure (Pa)"
     else:
         c, label = np.linalg.norm(fr["velocity"][:], axis=1), "speed (m/s)"
-    t = fr.attrs["time"]
-    model = f.attrs["fluid_model"]
-    if isinstance(model, bytes):
-        model = model.decode()
-    v = 2 if dim == 3 else 1
     water, wall, body = kind == 0, kind == 1, (kind == 2) | (kind == 3)  # 3: a passive solid's particles
     obstacle = np.zeros(len(x), dtype=bool)
     if "obstacles" in f and "body" in fr:  # an obstacle's particles carry its index after the bodies'
@@ -42,24 +36,55 @@ def render(f, name, color, out):
         for g in f["obstacles"].values():
             obstacle |= index == int(g.attrs["body_index"])
         body &= ~obstacle
-    lo, hi = x.min(axis=0), x.max(axis=0)
-    w_in, h_in = hi[0] - lo[0], hi[v] - lo[v]
-    fig_w = 8.0
-    fig, ax = plt.subplots(figsize=(fig_w, max(2.5, fig_w * h_in / max(w_in, 1e-9) * 0.9)))
-    # marker area in points^2 from the particle spacing in data units
-    pts_per_m = fig_w * 72 * 0.8 / max(w_in, 1e-9)
-    s = max(0.5, (dx * pts_per_m) ** 2 * 0.8)
+    return fr, x, c, label, water, wall, body, obstacle
+
+
+def draw(ax, f, name, color, s, vmax=None):
+    """One frame on ax (x-y, or x-z of a 3D run); returns the water's scatter for a colour bar."""
+    fr, x, c, label, water, wall, body, obstacle = frame_data(f, name, color)
+    v = 2 if int(f.attrs["dimension"]) == 3 else 1
     ax.scatter(x[wall, 0], x[wall, v], s=s, c="0.6", marker="s", linewidths=0)
-    sc = ax.scatter(x[water, 0], x[water, v], s=s, c=c[water], cmap="viridis", linewidths=0)
+    sc = ax.scatter(x[water, 0], x[water, v], s=s, c=c[water], cmap="viridis", linewidths=0, vmin=0 if color == "speed" else None,
+                    vmax=vmax)
     if body.any():
         ax.scatter(x[body, 0], x[body, v], s=s, c="#8c4a1c", marker="s", linewidths=0)
     if obstacle.any():
         ax.scatter(x[obstacle, 0], x[obstacle, v], s=s, c="0.25", marker="s", linewidths=0)
-    fig.colorbar(sc, ax=ax, label=label, shrink=0.8)
     ax.set_aspect("equal")
     ax.set_xlabel("x (m)")
-    ax.set_ylabel("z (m)" if dim == 3 else "y (m)")
-    ax.set_title(f"{model.upper()}  t = {t:.3f} s  ({water.sum()} water particles)")
+    ax.set_ylabel("z (m)" if v == 2 else "y (m)")
+    model = f.attrs["fluid_model"]
+    if isinstance(model, bytes):
+        model = model.decode()
+    ax.set_title(f"{model.upper()}  t = {fr.attrs['time']:.3f} s  ({water.sum()} water particles)")
+    return sc, label
+
+
+def render(f, name, color, out, names=None, vmax=None, top=None):
+    """A PNG of one frame, or of several stacked (names), on the tank's extent (cut at height top)."""
+    names = names or [name]
+    dim = int(f.attrs["dimension"])
+    dx = float(f.attrs["spacing"])
+    v = 2 if dim == 3 else 1
+    x0 = f["frames"][names[0]]["position"][:]
+    kind0 = f["frames"][names[0]]["kind"][:] if "kind" in f["frames"][names[0]] else np.zeros(len(x0))
+    box = x0[kind0 != 0] if (kind0 != 0).any() else x0  # the walls frame the picture, not the spray
+    lo, hi = box.min(axis=0), box.max(axis=0)
+    if top is not None:
+        hi[v] = min(hi[v], top)
+    w_in, h_in = hi[0] - lo[0], hi[v] - lo[v]
+    fig_w = 8.0
+    panel_h = max(2.5, fig_w * h_in / max(w_in, 1e-9) * 0.9)
+    fig, axes = plt.subplots(len(names), 1, figsize=(fig_w, panel_h * len(names)), squeeze=False)
+    # marker area in points^2 from the particle spacing in data units
+    pts_per_m = fig_w * 72 * 0.8 / max(w_in, 1e-9)
+    s = max(0.5, (dx * pts_per_m) ** 2 * 0.8)
+    for ax, n in zip(axes[:, 0], names):
+        sc, label = draw(ax, f, n, color, s, vmax)
+        pad = 0.02 * w_in
+        ax.set_xlim(lo[0] - pad, hi[0] + pad)
+        ax.set_ylim(lo[v] - pad, hi[v] + pad)
+        fig.colorbar(sc, ax=ax, label=label, shrink=0.8)
     fig.tight_layout()
     fig.savefig(out, dpi=110)
     plt.close(fig)
@@ -72,6 +97,9 @@ def main():
     ap.add_argument("--color", choices=["pressure", "speed"], default="pressure")
     ap.add_argument("-o", "--output", help="PNG file (default: RUN_frameNNNNNN.png)")
     ap.add_argument("--sequence", metavar="DIR", help="render every frame into DIR")
+    ap.add_argument("--times", type=float, nargs="+", help="panels, one above the other: the frames nearest these times (s)")
+    ap.add_argument("--vmax", type=float, help="top of the colour scale (default: each frame's largest)")
+    ap.add_argument("--top", type=float, help="show the tank up to this height (m)")
     a = ap.parse_args()
     with h5py.File(a.run, "r") as f:
         names = sorted(f["frames"].keys())
@@ -84,9 +112,16 @@ def main():
                 render(f, name, a.color, os.path.join(a.sequence, f"frame_{name}.png"))
             print(f"{len(names)} frames -> {a.sequence}")
             return 0
+        if a.times:
+            times = np.array([f["frames"][n].attrs["time"] for n in names])
+            picked = [names[int(np.argmin(np.abs(times - t)))] for t in a.times]
+            out = a.output or a.run.rsplit(".", 1)[0] + "_panels.png"
+            render(f, picked[0], a.color, out, picked, a.vmax, a.top)
+            print(out)
+            return 0
         name = names[a.frame]
         out = a.output or a.run.rsplit(".", 1)[0] + f"_{name}.png"
-        render(f, name, a.color, out)
+        render(f, name, a.color, out, vmax=a.vmax, top=a.top)
         print(out)
     return 0
 
