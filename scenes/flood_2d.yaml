@@ -10,7 +10,7 @@ name: flood-2d
 dimension: 2
 fluid: { model: isph, spacing: 0.01 }
 time: { end: 1.5 }
-tank: { size: [2.0, 1.4], walls: [left, right, bottom] }   # high walls: the impact throws spray over 1 m up
+tank: { size: [2.0, 2.5], walls: [left, right, bottom] }   # high walls: the impacts throw single particles up to 2.2 m
 water:
   - box: { min: [0, 0], max: [0.4, 0.6] }
 depth: 0.1   # the channel's width: the bodies' masses and the forces are for 0.1 m of depth
