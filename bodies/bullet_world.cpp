@@ -29,33 +29,30 @@ BulletWorld::~BulletWorld() {
 
 int BulletWorld::add_static_box(const Vec3& centre, const Vec3& half, double friction, double restitution,
                                 bool kinematic) {
-  auto shape = std::make_unique<btBoxShape>(bt(half));
-  auto motion = std::make_unique<btDefaultMotionState>(btTransform(btQuaternion::getIdentity(), bt(centre)));
-  btRigidBody::btRigidBodyConstructionInfo info(0.0, motion.get(), shape.get(), btVector3(0, 0, 0));
-  info.m_friction = friction;
-  info.m_restitution = restitution;
-  auto body = std::make_unique<btRigidBody>(info);
+  const int wall = add_static(std::make_unique<btBoxShape>(bt(half)), btTransform(btQuaternion::getIdentity(), bt(centre)),
+                              friction, restitution);
   if (kinematic) {
-    body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
-    body->setActivationState(DISABLE_DEACTIVATION);
+    btRigidBody& body = *statics_[wall];
+    body.setCollisionFlags(body.getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    body.setActivationState(DISABLE_DEACTIVATION);
   }
-  body->setUserIndex(-1 - static_cast<int>(statics_.size()));  // statics: -1 - index; bodies: their index
-  world_->addRigidBody(body.get());
-  shapes_.push_back(std::move(shape));
-  motions_.push_back(std::move(motion));
-  statics_.push_back(std::move(body));
-  return static_cast<int>(statics_.size()) - 1;
+  return wall;
 }
 
 int BulletWorld::add_obstacle(std::unique_ptr<btCollisionShape> shape, const RigidState& s, double friction,
                               double restitution) {
   const btQuaternion q(s.orientation.x(), s.orientation.y(), s.orientation.z(), s.orientation.w());
-  auto motion = std::make_unique<btDefaultMotionState>(btTransform(q, bt(s.position)));
+  return add_static(std::move(shape), btTransform(q, bt(s.position)), friction, restitution);
+}
+
+int BulletWorld::add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& pose, double friction,
+                            double restitution) {
+  auto motion = std::make_unique<btDefaultMotionState>(pose);
   btRigidBody::btRigidBodyConstructionInfo info(0.0, motion.get(), shape.get(), btVector3(0, 0, 0));
   info.m_friction = friction;
   info.m_restitution = restitution;
   auto body = std::make_unique<btRigidBody>(info);
-  body->setUserIndex(-1 - static_cast<int>(statics_.size()));
+  body->setUserIndex(-1 - static_cast<int>(statics_.size()));  // statics: -1 - index; bodies: their index
   world_->addRigidBody(body.get());
   shapes_.push_back(std::move(shape));
   motions_.push_back(std::move(motion));

@@ -17,6 +17,7 @@ class btCollisionShape;
 class btRigidBody;
 class btDefaultMotionState;
 class btTypedConstraint;
+class btTransform;
 
 namespace flotsam {
 
@@ -64,6 +65,8 @@ class BulletWorld {
   RigidState state(int body) const;
 
  private:
+  int add_static(std::unique_ptr<btCollisionShape> shape, const btTransform& pose, double friction, double restitution);
+
   std::unique_ptr<btDefaultCollisionConfiguration> config_;
   std::unique_ptr<btCollisionDispatcher> dispatcher_;
   std::unique_ptr<btBroadphaseInterface> broadphase_;

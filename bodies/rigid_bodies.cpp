@@ -183,12 +183,11 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
       b.shape_axes = Quaternion(axes);
       b.state.position = in.position + in.orientation * mp.centroid;
       b.state.orientation = (in.orientation * b.shape_axes).normalized();
-    } else if (in.obstacle) {  // no mass: placed by its shape's centre
-      b.shape = BodyShape<Dim>::from_scene(in.shape_name, in.size);
-      b.volume = b.shape.volume(depth);
     } else {
       b.shape = BodyShape<Dim>::from_scene(in.shape_name, in.size);
       b.volume = b.shape.volume(depth);
+    }
+    if (!in.mesh && !in.obstacle) {  // an obstacle has no mass: it is placed by its shape's centre
       const MassProperties mp = mass_properties(b.shape, in, depth, margin);
       b.mass = mp.mass;
       b.inertia = mp.inertia;

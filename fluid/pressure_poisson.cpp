@@ -1,7 +1,6 @@
 #include "pressure_poisson.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
 
 #include "sph.hpp"
@@ -100,9 +99,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
     x_[row] = p.pressure[i];
     touches_dirichlet_[row] = dirichlet;
   }
-  // water that fills less than one kernel support: the sites of the lattice within it
-  const double support = k.support() / std::pow(p.volume, 1.0 / Dim);
-  pin_floating_components(p, Dim == 2 ? 3.14159265358979 * support * support : 4.18879020478639 * support * support * support);
+  pin_floating_components(p);
 }
 
 template <int Dim>
@@ -131,12 +128,9 @@ void PressurePoisson<Dim>::update_moving_rows(const Particles<Dim>& p, const Nei
 }
 
 template <int Dim>
-void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p, double support_sites) {
+void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p) {
   // Connected components of the matrix graph (union-find); a component that touches no free-surface
   // particle is singular (pressure defined up to a constant): pin its highest particle to P = 0.
-  // A pocket of fewer water particles than one kernel support holds, shut in between bodies and walls,
-  // is not resolved water: all of it is pinned. With one pin, such a pocket between two boxes of the 2D
-  // flood, squeezed as they met, held 6e8 Pa and pushed them apart with 1e6 N.
   constexpr int up = vertical_axis<Dim>;
   const std::size_t m = A_.rows;
   parent_.resize(m);
@@ -154,10 +148,8 @@ void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p, doub
   }
   // Per root: does the component touch a Dirichlet row, and which of its rows is highest.
   component_state_.assign(m, -1);  // -2: anchored; otherwise the highest row so far
-  component_water_.assign(m, 0);
   for (std::size_t r = 0; r < m; ++r) {
     const std::uint32_t root = find(static_cast<std::uint32_t>(r));
-    if (is_fluid(p.kind[particle_of_[r]])) ++component_water_[root];
     std::int64_t& s = component_state_[root];
     if (s == -2) continue;
     if (touches_dirichlet_[r]) {
@@ -173,13 +165,6 @@ void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p, doub
       pin_[component_state_[r]] = 1;
       ++pinned_;
     }
-  for (std::size_t r = 0; r < m; ++r) {
-    const std::uint32_t root = find(static_cast<std::uint32_t>(r));
-    if (component_state_[root] >= 0 && component_water_[root] < support_sites && !pin_[r]) {
-      pin_[r] = 1;
-      ++pinned_;
-    }
-  }
   if (pinned_ == 0) return;
   // Replace the pinned rows and columns by the identity with P = 0: still symmetric positive definite.
   const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(m);

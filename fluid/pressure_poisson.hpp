@@ -60,7 +60,7 @@ class PressurePoisson {
   std::size_t pinned() const { return pinned_; }  // components pinned in the last assembly
 
  private:
-  void pin_floating_components(const Particles<Dim>& p, double support_sites);
+  void pin_floating_components(const Particles<Dim>& p);
   bool is_walled_row(const Particles<Dim>& p, std::size_t i) const {
     return p.kind[i] == ParticleKind::body && static_cast<std::size_t>(p.body[i]) < walled_.size() && walled_[p.body[i]];
   }
@@ -72,7 +72,6 @@ class PressurePoisson {
   std::vector<std::uint8_t> touches_dirichlet_;
   std::vector<std::uint32_t> parent_;
   std::vector<std::int64_t> component_state_;
-  std::vector<std::uint32_t> component_water_;  // water rows per component
   std::vector<std::uint8_t> pin_;
   std::vector<double> surface_pressure_;  // scratch of set_free_surface_pressure
   std::vector<std::uint8_t> walled_;      // per body: 1 for a container or an obstacle

@@ -833,7 +833,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
       Probe probe;
       probe.name = group_name(m, "/probes", s.probes);
       probe.kind = choice(m, "kind", {"pressure", "water_level", "force", "contact"}, "");
-      if (probe.kind == "force" || probe.kind == "contact") {
+      if (probe.reads_force()) {
         // on an obstacle: the water's force, or the bodies' contact force (all of them, or one)
         probe.obstacle = text(m, "obstacle", "");
         if (probe.obstacle.empty()) m.missing("obstacle", "the name of the obstacle the probe reads the force on");
@@ -1134,7 +1134,7 @@ std::string to_yaml(const Scene& s) {
     for (const auto& p : s.probes) {
       e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << p.name;
       e << YAML::Key << "kind" << YAML::Value << p.kind;
-      if (p.kind == "force" || p.kind == "contact") {
+      if (p.reads_force()) {
         e << YAML::Key << "obstacle" << YAML::Value << p.obstacle;
         if (!p.body.empty()) e << YAML::Key << "body" << YAML::Value << p.body;
         e << YAML::EndMap;

@@ -34,6 +34,7 @@ struct Probe {
   std::vector<double> position;  // pressure, water_level
   std::vector<double> to;        // empty: a point
   std::string obstacle, body;    // force, contact
+  bool reads_force() const { return kind == "force" || kind == "contact"; }  // on an obstacle, 3 components
 };
 
 // A wave-absorbing zone (fluid/damping_zone.hpp): damping starts at the plane through `start` normal to

@@ -200,7 +200,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
   }
   std::size_t columns = 0;
   for (const auto& probe : scene.probes) {
-    const bool force = probe.kind == "force" || probe.kind == "contact";
+    const bool force = probe.reads_force();
     probe_points_.push_back(force ? Vec<Dim>::Zero() : to_vec<Dim>(probe.position));
     const auto index = [](const std::vector<BodySpec>& list, const std::string& name) {
       for (std::size_t k = 0; k < list.size(); ++k)
@@ -288,7 +288,7 @@ void Simulation<Dim>::assemble_isph_stages() {
               // The step goes on with its best iterate, its pressure solved again, as implicit coupling
               // codes go on at their limit, and the run says so at the end. (Water clipped at zero
               // pressure in a film between a light body and a wall makes the map non-smooth, and
-              // neither relaxation nor Newton's steps always converge within the limit.)
+              // Aitken's relaxation does not always converge within the limit: docs/methods.md.)
               const double best = bodies_->restore_best(particles_);
               f.pressure_poisson_update_bodies();
               f.pressure_poisson_solve();
@@ -429,10 +429,9 @@ void Simulation<Dim>::add_common_stages() {
 template <int Dim>
 void Simulation<Dim>::declare_output(Output& out) const {
   std::vector<Output::ProbeAttributes> probes;
-  for (const auto& probe : scene_.probes) {
-    const bool force = probe.kind == "force" || probe.kind == "contact";
-    probes.push_back({probe.name, probe.kind, force ? "N" : probe.kind == "pressure" ? "Pa" : "m", force ? 3u : 1u});
-  }
+  for (const auto& probe : scene_.probes)
+    probes.push_back({probe.name, probe.kind, probe.reads_force() ? "N" : probe.kind == "pressure" ? "Pa" : "m",
+                      probe.reads_force() ? 3u : 1u});
   out.declare_probes(probes);
   if (isph_ && bodies_ && bodies_->any_strong()) out.declare_coupling();
   if (!bodies_) return;

@@ -21,6 +21,16 @@ std::string string_attribute(const H5::H5Object& o, const std::string& name) {
   a.read(a.getStrType(), v);
   return v;
 }
+
+// Runs a 2D ISPH simulation to its end with its output (probes and bodies declared) in `path`,
+// closed when this returns.
+void run_with_output(Simulation<2>& sim, const std::string& path) {
+  const Scene& scene = sim.scene();
+  RunAttributes attr{"test", to_yaml(scene), "isph", 2, 1000.0, scene.fluid.spacing, sim.smoothing_length(), scene.gravity};
+  Output out(path, attr, scene.output.fields);
+  sim.declare_output(out);
+  sim.run(&out);
+}
 }  // namespace
 
 TEST_CASE("HDF5 output layout and XDMF sidecar", "[output]") {
@@ -122,10 +132,7 @@ output: { every: 0.005 }
   std::size_t steps = 0, body_particles = 0;
   {
     Simulation<2> sim(scene);
-    RunAttributes attr{"test", to_yaml(scene), "isph", 2, 1000.0, scene.fluid.spacing, sim.smoothing_length(), scene.gravity};
-    Output out(path, attr, scene.output.fields);
-    sim.declare_output(out);
-    sim.run(&out);
+    run_with_output(sim, path);
     steps = sim.steps();
     body_particles = sim.particles().count(ParticleKind::body);
   }
@@ -187,10 +194,7 @@ output: { every: 0.005 }
   std::size_t steps = 0, obstacle_particles = 0;
   {
     Simulation<2> sim(scene);
-    RunAttributes attr{"test", to_yaml(scene), "isph", 2, 1000.0, scene.fluid.spacing, sim.smoothing_length(), scene.gravity};
-    Output out(path, attr, scene.output.fields);
-    sim.declare_output(out);
-    sim.run(&out);
+    run_with_output(sim, path);
     steps = sim.steps();
     obstacle_particles = sim.bodies()->bodies()[1].particles;
   }

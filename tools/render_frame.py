@@ -20,6 +20,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def frame_data(f, name, color):
+    """One frame: positions, the colour field and its label, and the masks of water, walls, bodies, obstacles."""
     fr = f["frames"][name]
     x = fr["position"][:]
     kind = fr["kind"][:] if "kind" in fr else np.zeros(len(x), dtype=np.uint8)

@@ -28,26 +28,9 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import render_frame  # noqa: E402
 
 
-def obstacle_mask(f, fr, n):
-    mask = np.zeros(n, dtype=bool)
-    if "obstacles" in f and "body" in fr:
-        index = fr["body"][:]
-        for g in f["obstacles"].values():
-            mask |= index == int(g.attrs["body_index"])
-    return mask
-
-
 def render_3d(f, name, color, out, limits, max_points):
     """A perspective view from upstream and above: x along the flume, z up."""
-    fr = f["frames"][name]
-    x = fr["position"][:]
-    kind = fr["kind"][:] if "kind" in fr else np.zeros(len(x), dtype=np.uint8)
-    obstacle = obstacle_mask(f, fr, len(x))
-    water, body = kind == 0, ((kind == 2) | (kind == 3)) & ~obstacle
-    if color == "pressure" and "pressure" in fr:
-        c, label = fr["pressure"][:], "pressure (Pa)"
-    else:
-        c, label = np.linalg.norm(fr["velocity"][:], axis=1), "speed (m/s)"
+    fr, x, c, label, water, _, body, obstacle = render_frame.frame_data(f, name, color)
     w = np.flatnonzero(water)
     if len(w) > max_points:  # an even subsample keeps the picture and the time per frame bounded
         w = w[:: int(np.ceil(len(w) / max_points))]
