@@ -2,6 +2,7 @@ add_library(flotsam_fluid STATIC
   neighbour_list.cpp
   pressure_poisson.cpp
   conjugate_gradient.cpp
+  symmetric_product.cpp
   two_level_preconditioner.cpp
   cholmod_solver.cpp
   isph.cpp

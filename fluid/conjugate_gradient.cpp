@@ -23,6 +23,7 @@ SolveReport ConjugateGradient::solve(const SystemMatrix& A, const std::vector<do
   p_.resize(n);
   q_.resize(n);
   SolveReport rep;
+  product_.update(A);
   const double bnorm = std::sqrt(dot(b, b, n));
   if (bnorm == 0) {
     std::fill(x.begin(), x.begin() + m, 0.0);
@@ -30,7 +31,7 @@ SolveReport ConjugateGradient::solve(const SystemMatrix& A, const std::vector<do
     return rep;
   }
   auto true_residual = [&] {
-    A.multiply(x, q_);
+    product_.multiply(x, q_);
 #pragma omp parallel for schedule(static) if (m > parallel_rows)
     for (std::ptrdiff_t i = 0; i < m; ++i) r_[i] = b[i] - q_[i];
     return std::sqrt(dot(r_, r_, n)) / bnorm;
@@ -43,7 +44,7 @@ SolveReport ConjugateGradient::solve(const SystemMatrix& A, const std::vector<do
   const bool two_level = two_level_ && coarse_ok_;  // Jacobi if the coarse matrix fails
   auto precondition = [&] {
     if (two_level) {
-      coarse_.apply(A, r_, z_);
+      coarse_.apply(A, product_, r_, z_);
       return;
     }
 #pragma omp parallel for schedule(static) if (m > parallel_rows)
@@ -54,7 +55,7 @@ SolveReport ConjugateGradient::solve(const SystemMatrix& A, const std::vector<do
   double rz = dot(r_, z_, n);
   int it = 0;
   while (res > tolerance_ && it < max_iterations_) {
-    A.multiply(p_, q_);
+    product_.multiply(p_, q_);
     const double alpha = rz / dot(p_, q_, n);
 #pragma omp parallel for schedule(static) if (m > parallel_rows)
     for (std::ptrdiff_t i = 0; i < m; ++i) {

@@ -1,6 +1,8 @@
 // Preconditioned conjugate gradients (Jacobi or two-level), warm-started from the previous step's pressure.
 // Stops on the true relative residual |b - A x| / |b|: the recursive residual only proposes a stop.
+// The products with A are taken from its compact single-precision copy (symmetric_product.hpp).
 #pragma once
+#include "symmetric_product.hpp"
 #include "system_matrix.hpp"
 #include "two_level_preconditioner.hpp"
 
@@ -19,6 +21,7 @@ class ConjugateGradient final : public PressureSolver {
   double tolerance_;
   int max_iterations_;
   bool two_level_;
+  SymmetricProduct product_;  // the product with A, compact (symmetric_product.hpp)
   TwoLevelPreconditioner coarse_;
   std::uint64_t coarse_version_ = ~std::uint64_t{0};  // the matrix version coarse_ was set up for
   bool coarse_ok_ = false;

@@ -1,5 +1,8 @@
 #include "two_level_preconditioner.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
 
@@ -7,13 +10,23 @@ namespace flotsam {
 
 namespace {
 constexpr double omega = 2.0 / 3.0;  // Jacobi weight: damps the particle-scale error of a graph Laplacian
+// An aggregate's seed takes its strong neighbours only, those coupled by at least this fraction of the
+// row's strongest coupling: in 3D about 18 particles within some 2 spacings instead of all 70 within the
+// kernel's support. The smaller aggregates carry more of the smooth error: on the 3D flood CG took 2.7
+// times fewer iterations (docs/performance.md).
+constexpr double strong_coupling = 0.1;
+// Coarse couplings weaker than this fraction of their rows' geometric mean diagonal are dropped and
+// lumped onto both diagonals (the rows' sums kept, so A_c stays a diagonally dominant M-matrix): the
+// smaller aggregates' coarse matrix filled in under the factorisation, which cost more than CG saved;
+// dropping these 60 % of its entries made the factorisation three times faster for 7 % more iterations.
+constexpr double weak_coarse_coupling = 0.03;
 }
 
 struct TwoLevelPreconditioner::Impl {
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::SparseMatrix<double> coarse;
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
-  Eigen::VectorXd rc, ec;
+  Eigen::VectorXd rc, ec, lumped;
 };
 
 TwoLevelPreconditioner::TwoLevelPreconditioner(bool additive) : impl_(std::make_unique<Impl>()), additive_(additive) {}
@@ -23,15 +36,20 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
   const std::size_t n = A.rows;
   aggregate_.assign(n, -1);
   std::int32_t next = 0;
-  // Pass 1: a row whose neighbours are all still free seeds an aggregate of itself and them.
+  // Pass 1: a row whose strong neighbours are all still free seeds an aggregate of itself and them.
   for (std::size_t i = 0; i < n; ++i) {
     if (aggregate_[i] >= 0) continue;
     const std::size_t o = i * A.stride;
+    double strongest = 0;
+    for (std::uint32_t k = 0; k < A.count[i]; ++k) strongest = std::max(strongest, -A.value[o + k]);
+    const double strong = strong_coupling * strongest;
     bool free = true;
-    for (std::uint32_t k = 0; k < A.count[i] && free; ++k) free = aggregate_[A.column[o + k]] < 0;
+    for (std::uint32_t k = 0; k < A.count[i] && free; ++k)
+      if (-A.value[o + k] >= strong) free = aggregate_[A.column[o + k]] < 0;
     if (!free || A.count[i] == 0) continue;
     aggregate_[i] = next;
-    for (std::uint32_t k = 0; k < A.count[i]; ++k) aggregate_[A.column[o + k]] = next;
+    for (std::uint32_t k = 0; k < A.count[i]; ++k)
+      if (-A.value[o + k] >= strong) aggregate_[A.column[o + k]] = next;
     ++next;
   }
   // Pass 2: the rest join the aggregate they are most strongly coupled to; rows with no aggregated
@@ -86,20 +104,32 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
   C.resize(static_cast<Eigen::Index>(coarse_), static_cast<Eigen::Index>(coarse_));
   C.setFromTriplets(t.begin(), t.end());
   if (coarse_ == 0) return true;
+  // weak couplings lumped onto the diagonal (C holds the lower triangle: each coupling once)
+  impl_->lumped.setZero(static_cast<Eigen::Index>(coarse_));
+  const Eigen::VectorXd d = C.diagonal();
+  for (Eigen::Index col = 0; col < C.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(C, col); it; ++it)
+      if (it.row() != it.col() && -it.value() < weak_coarse_coupling * std::sqrt(d[it.row()] * d[it.col()])) {
+        impl_->lumped[it.row()] += it.value(), impl_->lumped[it.col()] += it.value();
+        it.valueRef() = 0.0;
+      }
+  C.prune(0.0, 0.0);
+  for (Eigen::Index a = 0; a < C.outerSize(); ++a) C.coeffRef(a, a) += impl_->lumped[a];
   impl_->llt.compute(C);
   t_.resize(n);
   impl_->rc.resize(static_cast<Eigen::Index>(coarse_));
   return impl_->llt.info() == Eigen::Success;
 }
 
-void TwoLevelPreconditioner::apply(const SystemMatrix& A, const std::vector<double>& r, std::vector<double>& z) {
+void TwoLevelPreconditioner::apply(const SystemMatrix& A, const SymmetricProduct& product, const std::vector<double>& r,
+                                   std::vector<double>& z) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(A.rows);
   auto smooth = [&](const std::vector<double>& res) {  // z += S (res - A z), with res - A z in t_
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
     for (std::ptrdiff_t i = 0; i < n; ++i) z[i] += omega * res[i] / A.diagonal[i];
   };
   auto residual = [&] {  // t_ = r - A z
-    A.multiply(z, t_);
+    product.multiply(z, t_);
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
     for (std::ptrdiff_t i = 0; i < n; ++i) t_[i] = r[i] - t_[i];
   };

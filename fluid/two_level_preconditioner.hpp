@@ -1,20 +1,22 @@
 // Two-level preconditioner for the pressure system: Jacobi smoothing on the particles and an exact
 // solve on aggregates of them. Jacobi alone removes the error at the particle scale but the smooth,
 // tank-sized part of it only one kernel radius per CG iteration, so the iterations grow with the tank's
-// size in spacings; the aggregates (each a particle and its neighbours, built from the matrix graph,
-// about 20 particles in 2D and 60 in 3D) carry the smooth part, and their small system
-// A_c = P^T A P (P piecewise constant) is factorised with CHOLMOD once per matrix.
+// size in spacings; the aggregates (each a particle and its strongly coupled neighbours, built from the
+// matrix graph, about 18 particles in 3D) carry the smooth part, and their small system
+// A_c = P^T A P (P piecewise constant; its weakest couplings lumped onto the diagonal) is factorised
+// with CHOLMOD once per matrix.
 // One application is a symmetric V-cycle: z = S r; z += P A_c^-1 P^T (r - A z); z += S (r - A z),
 // S = omega D^-1, so the preconditioner is symmetric positive definite and CG applies. The second
 // residual is the first less (A P) e_c, with A P kept from the set-up: one product with A per cycle.
 // Additive: z = S r + P A_c^-1 P^T r, symmetric too and without the product; CG then takes about twice
-// the iterations, each a product with A cheaper (docs/performance.md: 14 % less wall time on the 3D
-// flood, whose pressure system has 160 000 rows and 72 neighbours per row).
+// the iterations, each a product with A cheaper (docs/performance.md: the 3D flood, whose pressure
+// system has 160 000 rows and 72 neighbours per row, runs faster with it).
 #pragma once
 #include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "symmetric_product.hpp"
 #include "system_matrix.hpp"
 
 namespace flotsam {
@@ -25,7 +27,8 @@ class TwoLevelPreconditioner {
   ~TwoLevelPreconditioner();
   // Aggregates and the coarse factorisation for A; false if the coarse matrix is not positive definite.
   bool setup(const SystemMatrix& A);
-  void apply(const SystemMatrix& A, const std::vector<double>& r, std::vector<double>& z);
+  // z = M^-1 r; the product with A (the multiplicative form's) from A's compact copy
+  void apply(const SystemMatrix& A, const SymmetricProduct& product, const std::vector<double>& r, std::vector<double>& z);
 
  private:
   struct Impl;

@@ -1,0 +1,91 @@
+#include "symmetric_product.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+
+namespace flotsam {
+
+void SymmetricProduct::update(const SystemMatrix& A) {
+  if (A.version == version_ && A.rows == rows_) return;
+  version_ = A.version;
+  rows_ = A.rows;
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(rows_);
+  diagonal_.resize(rows_);
+  start_.resize(rows_ + 1);
+  // entries above the diagonal per row, then their offsets
+#pragma omp parallel for schedule(static) if (n > parallel_rows)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const std::size_t o = static_cast<std::size_t>(i) * A.stride;
+    std::uint32_t c = 0;
+    for (std::uint32_t k = 0; k < A.count[i]; ++k)
+      c += A.column[o + k] > static_cast<std::uint32_t>(i) && A.value[o + k] != 0.0;
+    start_[i + 1] = c;
+  }
+  start_[0] = 0;
+  for (std::size_t i = 0; i < rows_; ++i) start_[i + 1] += start_[i];
+  column_.resize(start_[rows_]);
+  value_.resize(start_[rows_]);
+#pragma omp parallel for schedule(static) if (n > parallel_rows)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const std::size_t o = static_cast<std::size_t>(i) * A.stride;
+    double d = A.diagonal[i];
+    std::uint32_t e = start_[i];
+    for (std::uint32_t k = 0; k < A.count[i]; ++k) {
+      const double v = A.value[o + k];
+      const float f = static_cast<float>(v);
+      d += v - static_cast<double>(f);  // the row's sum kept: what the rounding took off, on the diagonal
+      if (A.column[o + k] > static_cast<std::uint32_t>(i) && v != 0.0) column_[e] = A.column[o + k], value_[e++] = f;
+    }
+    diagonal_[i] = d;
+  }
+  // blocks of rows with equal entries, one per thread; a small system runs on one (system_matrix.hpp)
+  const int threads = n > parallel_rows ? omp_get_max_threads() : 1;
+  first_.resize(threads + 1);
+  reach_.resize(threads);
+  for (int t = 0; t <= threads; ++t) {
+    const std::uint32_t target = static_cast<std::uint32_t>(static_cast<double>(start_[rows_]) * t / threads);
+    first_[t] = t == threads ? rows_ : static_cast<std::size_t>(std::lower_bound(start_.begin(), start_.end() - 1, target) - start_.begin());
+  }
+  for (int t = 0; t < threads; ++t) {
+    std::size_t reach = first_[t + 1];
+    for (std::size_t k = start_[first_[t]]; k < start_[first_[t + 1]]; ++k) reach = std::max<std::size_t>(reach, column_[k] + 1);
+    reach_[t] = reach;
+  }
+  scatter_.resize(threads);
+  for (auto& w : scatter_)
+    if (w.size() < rows_) w.resize(rows_);
+}
+
+void SymmetricProduct::multiply(const std::vector<double>& x, std::vector<double>& y) const {
+  const int threads = static_cast<int>(reach_.size());
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(rows_);
+#pragma omp parallel num_threads(threads) if (threads > 1)
+  {
+    const int t = omp_get_thread_num();
+    std::vector<double>& w = scatter_[t];
+    const std::size_t lo = first_[t], hi = first_[t + 1];
+    std::fill(w.begin() + static_cast<std::ptrdiff_t>(lo), w.begin() + static_cast<std::ptrdiff_t>(reach_[t]), 0.0);
+    for (std::size_t i = lo; i < hi; ++i) {
+      const double xi = x[i];
+      double s = diagonal_[i] * xi;
+      for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+        const std::uint32_t j = column_[k];
+        const double v = value_[k];
+        s += v * x[j];
+        w[j] += v * xi;  // the entry below the diagonal, (j, i)
+      }
+      y[i] = s;
+    }
+#pragma omp barrier
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      double s = 0;
+      for (int u = 0; u < threads; ++u)
+        if (static_cast<std::size_t>(i) >= first_[u] && static_cast<std::size_t>(i) < reach_[u]) s += scatter_[u][i];
+      y[i] += s;
+    }
+  }
+}
+
+}  // namespace flotsam

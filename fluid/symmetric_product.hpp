@@ -1,0 +1,40 @@
+// The product with the pressure matrix, y = A x, from a compact copy of A: its strict upper triangle
+// only (A is symmetric), in single precision, rows packed (CSR). The product is bound by memory: the
+// ELLPACK matrix moves 12 bytes per entry, this copy 4 (half the entries at 8 bytes), which is what
+// the conjugate gradients spend most of their time on (docs/performance.md).
+// The diagonal stays in double and takes up what rounding the off-diagonal entries to float took off
+// each row's sum, so that A applied to a constant, or to a hydrostatic pressure of 5 kPa, stays exact
+// to double precision where the rounding alone would have left residuals of 1e-6 relative (the
+// solver's own tolerance). The difference from A is a symmetric perturbation of 6e-8 relative per
+// entry: CG solves it, as symmetric positive definite, to the same tolerance.
+// Built once per assembly (one pass); each thread takes a block of rows of equal work, and what its
+// rows add below the diagonal to later rows it scatters into its own buffer, summed afterwards.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "system_matrix.hpp"
+
+namespace flotsam {
+
+class SymmetricProduct {
+ public:
+  // The copy of A, if A changed since the last call (its version).
+  void update(const SystemMatrix& A);
+  // y = A x; x and y sized A.rows at least, distinct.
+  void multiply(const std::vector<double>& x, std::vector<double>& y) const;
+  std::size_t rows() const { return rows_; }
+
+ private:
+  std::uint64_t version_ = ~std::uint64_t{0};
+  std::size_t rows_ = 0;
+  std::vector<double> diagonal_;
+  std::vector<std::uint32_t> start_;  // rows_ + 1 offsets into column_ and value_
+  std::vector<std::uint32_t> column_;
+  std::vector<float> value_;
+  // per thread: its rows [first_[t], first_[t + 1]) and the highest row its scatter reaches, reach_[t]
+  std::vector<std::size_t> first_, reach_;
+  mutable std::vector<std::vector<double>> scatter_;
+};
+
+}  // namespace flotsam
