@@ -80,6 +80,24 @@ struct Particles {
     permute(local_normal, order, scratch_vec_);
   }
 
+  // Removes the particles for which drop(i) is true, keeping the others in their order; the ids of those
+  // left are renumbered 0..n-1 in the order of their old ids, so that the frames, written in id order,
+  // keep every remaining particle's place relative to the others (water that spills out of the tank).
+  template <class Drop>
+  void remove(Drop&& drop) {
+    std::vector<std::uint32_t> order, rank(size() + 1, 0);
+    for (std::size_t i = 0; i < size(); ++i)
+      if (!drop(i)) order.push_back(static_cast<std::uint32_t>(i)), rank[id[i] + 1] = 1;
+    for (std::size_t k = 0; k < size(); ++k) rank[k + 1] += rank[k];  // rank[old id] = new id
+    std::vector<std::uint32_t> ids;
+    for (auto i : order) ids.push_back(rank[id[i]]);
+    retain([&, next = std::size_t{0}](std::size_t i) mutable {
+      if (next < order.size() && order[next] == i) return ++next, true;
+      return false;
+    });
+    id.swap(ids);
+  }
+
   // Keeps the particles for which keep(i) is true, in order, and renumbers their ids 0..n-1
   // (set-up only: water that a body displaces is removed before the run starts).
   template <class Keep>

@@ -79,6 +79,10 @@ int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
   fmt::print("summary: {} steps to t = {:.6g} s in {:.2f} s wall ({} threads); {:.3g} particle-steps/s; {} frames -> {}\n",
              sim.steps(), sim.time(), wall, omp_get_max_threads(), p.size() * sim.steps() / std::max(wall, 1e-9),
              out.frames(), out.path());
+  if (sim.spilled() > 0)
+    fmt::print("spilled: {} water particles ({:.3g} kg) left the tank over its walls' top, the first at t = {:.6g} s; "
+               "the run went on without them\n",
+               sim.spilled(), sim.spilled() * p.mass * (Dim == 2 ? sim.scene().depth : 1.0), sim.first_spill());
   if (const auto& c = sim.coupling_shortfall(); c.steps > 0)
     fmt::print("strong coupling: {} of {} steps reached coupling_iterations ({}) above the tolerance and went on with "
                "their best iterate; the largest residual {:.3g} m/s^2, body '{}' at t = {:.6g} s (/stats/coupling_residual)\n",

@@ -221,8 +221,9 @@ void Output::write_frame(double time, const Particles<Dim>& p) {
     g.createDataSet("body", H5::PredType::NATIVE_INT32, H5::DataSpace(1, &dims)).write(b.data(), H5::PredType::NATIVE_INT32);
   }
   frame_times_.push_back(time);
+  frame_sizes_.push_back(n);
   flush();
-  write_xdmf(n);
+  write_xdmf();
 }
 
 void Output::flush() {
@@ -302,7 +303,7 @@ void Output::flush() {
   impl_->file.flush(H5F_SCOPE_GLOBAL);
 }
 
-void Output::write_xdmf(std::size_t n) const {
+void Output::write_xdmf() const {
   const std::string h5 = std::filesystem::path(path_).filename().string();
   std::filesystem::path xpath(path_);
   xpath.replace_extension(".xdmf");
@@ -312,6 +313,7 @@ void Output::write_xdmf(std::size_t n) const {
     x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
       << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
     for (std::size_t f = 0; f < frame_times_.size(); ++f) {
+      const std::size_t n = frame_sizes_[f];  // water that spills out of the tank leaves later frames
       const std::string g = fmt::format("{}:/frames/{:06d}", h5, f);
       x << fmt::format("<Grid Name=\"frame{:06d}\" GridType=\"Uniform\">\n<Time Value=\"{:.9g}\"/>\n", f, frame_times_[f]);
       x << fmt::format("<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n);

@@ -69,7 +69,7 @@ class Output {
   const std::string& path() const { return path_; }
 
  private:
-  void write_xdmf(std::size_t particles) const;
+  void write_xdmf() const;
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -77,6 +77,7 @@ class Output {
   int dimension_;
   std::vector<std::string> fields_;
   std::vector<double> frame_times_;
+  std::vector<std::size_t> frame_sizes_;  // particles per frame
   std::vector<StepStatistics> pending_;
   std::vector<double> pending_probes_;  // rows of (time, every probe's columns)
   std::vector<std::size_t> probe_widths_;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "probes.hpp"
@@ -150,6 +151,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
     domain_lo_[d] = tank.origin[d] - (tank.wall[2 * d] ? pad : open);
     domain_hi_[d] = tank.origin[d] + tank.size[d] + (tank.wall[2 * d + 1] ? pad : open);
   }
+  wall_top_ = tank.wall[2 * Dim - 1] ? std::numeric_limits<double>::quiet_NaN() : tank.origin[Dim - 1] + tank.size[Dim - 1];
 
   const double skin = scene.fluid.neighbour_skin * kernel_.h();
   const bool bullet = bodies_ && bodies_->has_bullet();
@@ -407,7 +409,7 @@ void Simulation<Dim>::add_damping_stage() {
 
 template <int Dim>
 void Simulation<Dim>::add_common_stages() {
-  add_stage("health_check", "stop on a non-finite value or a particle leaving the domain", [this] { check_health(); });
+  add_stage("health_check", "stop on a non-finite value or a particle leaving the domain; water thrown over the walls' top leaves the run", [this] { check_health(); });
   if (!scene_.probes.empty())
     add_stage("probes", fmt::format("sample {} probe{} every step", scene_.probes.size(), scene_.probes.size() > 1 ? "s" : ""),
               [this] { sample_probes(); });
@@ -510,18 +512,35 @@ void Simulation<Dim>::sample_probes() {
 }
 
 template <int Dim>
-void Simulation<Dim>::check_health() const {
+void Simulation<Dim>::check_health() {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles_.size());
-  std::ptrdiff_t bad = n;
+  std::ptrdiff_t bad = n, spills = 0;
   // the domain is the tank's: in a moving tank, where the particle is in the tank's rest frame
   const bool moving = tank_motion_.moves();
   const auto frame = tank_motion_.frame(time_);
-#pragma omp parallel for schedule(static) reduction(min : bad)
+  const auto outside = [&](const Vec<Dim>& x) {
+    return !(x.array() >= domain_lo_.array()).all() || !(x.array() <= domain_hi_.array()).all();
+  };
+  // Water out of the domain above the walls' top (an open tank) went over a wall: it has left the tank,
+  // as a flood's spray does over a side wall, and is removed. Below the top it went through a wall.
+  const auto spilled = [&](std::ptrdiff_t i, const Vec<Dim>& x) {
+    return particles_.kind[i] == ParticleKind::water && x[Dim - 1] > wall_top_ && outside(x);
+  };
+#pragma omp parallel for schedule(static) reduction(min : bad) reduction(+ : spills)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Vec<Dim> x = moving ? frame.to_rest(particles_.position[i]) : particles_.position[i];
-    const bool ok = x.allFinite() && particles_.velocity[i].allFinite() && std::isfinite(particles_.pressure[i]) &&
-                    (x.array() >= domain_lo_.array()).all() && (x.array() <= domain_hi_.array()).all();
-    if (!ok) bad = std::min(bad, i);
+    const bool finite = x.allFinite() && particles_.velocity[i].allFinite() && std::isfinite(particles_.pressure[i]);
+    if (finite && spilled(i, x)) ++spills;
+    else if (!finite || outside(x)) bad = std::min(bad, i);
+  }
+  if (spills > 0 && bad == n) {
+    if (spilled_ == 0) first_spill_ = time_;
+    spilled_ += static_cast<std::size_t>(spills);
+    particles_.remove([&](std::size_t i) {
+      const Vec<Dim> x = moving ? frame.to_rest(particles_.position[i]) : particles_.position[i];
+      return spilled(static_cast<std::ptrdiff_t>(i), x);
+    });
+    return;  // the neighbour list and every per-particle array follow the new count at their next use
   }
   if (bad == n) return;
   const auto& x = particles_.position[bad];

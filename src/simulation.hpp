@@ -53,6 +53,9 @@ class Simulation {
   std::size_t steps() const { return steps_; }
   int coupling_iterations() const { return coupling_iterations_; }
   const CouplingShortfall& coupling_shortfall() const { return shortfall_; }
+  // water particles that left the tank over its walls' top, and when the first did (-1: none)
+  std::size_t spilled() const { return spilled_; }
+  double first_spill() const { return first_spill_; }
   double wall_time() const { return wall_; }
   double smoothing_length() const { return kernel_.h(); }
   const std::vector<double>& probe_values() const { return probe_values_; }  // as last sampled
@@ -83,7 +86,7 @@ class Simulation {
   template <class Fluid>
   void add_body_stages(const Fluid& f, const std::string& wrench_what);  // wrench, Bullet, placement
   void add_stage(std::string name, std::string what, std::function<void()> run);
-  void check_health() const;
+  void check_health();
   void sample_probes();
   void record_bodies();
 
@@ -103,6 +106,10 @@ class Simulation {
   std::vector<Output::BodyRow> body_rows_;
   Vec<Dim> up_ = Vec<Dim>::Zero();  // against gravity
   Vec<Dim> domain_lo_, domain_hi_;
+  // Water thrown over a wall's top leaves the tank: removed (check_health), counted here. NaN: a closed top.
+  double wall_top_ = 0;
+  std::size_t spilled_ = 0;
+  double first_spill_ = -1;
   Stages stages_;
   bool measure_energy_ = false;
   Output* output_ = nullptr;

@@ -3,6 +3,7 @@
 #include <H5Cpp.h>
 
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -226,4 +227,59 @@ output: { every: 0.005 }
   CHECK(string_attribute(f.openGroup("/probes/floor"), "unit") == "Pa");
   f.openDataSet("/stats/coupling_residual").getSpace().getSimpleExtentDims(&n);
   CHECK(n == steps);
+}
+
+// Water thrown over the top of a wall leaves the tank (a flood's spray over a side wall): it is removed,
+// counted, and the run goes on; frames after it hold fewer particles, in the order of their ids, and
+// the XDMF gives each frame its own count. A tank 0.12 m high, 0.08 m of water, shaken at 0.05 m and
+// 12 rad/s (7.2 m/s^2): the slosh throws water over the walls from about 0.66 s (15-26 particles by
+// 1 s over pressure tolerances 0.9-1.1e-6). Water out of the domain below the walls' top still stops
+// the run (the passive solid's test, test_passive_solid.cpp).
+TEST_CASE("water that spills over a wall's top leaves the run, which goes on", "[output]") {
+  const auto dir = std::filesystem::temp_directory_path() / "flotsam_test_output";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "spill.h5").string();
+  const char* text = R"(name: spill
+dimension: 2
+fluid: { model: isph, spacing: 0.01 }
+time: { end: 1.0 }
+tank:
+  size: [0.3, 0.12]
+  walls: [left, right, bottom]
+  motion: { kind: harmonic_translation, direction: [1, 0], amplitude: 0.05, angular_frequency: 12 }
+water:
+  - box: { min: [0, 0], max: [0.3, 0.08] }
+output: { every: 0.1, fields: [position, kind] }
+)";
+  std::size_t water_before = 0, water_after = 0, spilled = 0;
+  double first = -1;
+  {
+    Simulation<2> sim(load_scene_text(text, "spill.yaml"));
+    water_before = sim.particles().count(ParticleKind::water);
+    run_with_output(sim, path);
+    water_after = sim.particles().count(ParticleKind::water);
+    spilled = sim.spilled(), first = sim.first_spill();
+    CHECK(sim.time() == Approx(1.0));
+    // the ids stay a permutation of 0..n-1 (the frames are written in their order)
+    std::vector<std::uint32_t> ids = sim.particles().id;
+    std::sort(ids.begin(), ids.end());
+    bool dense = true;
+    for (std::size_t k = 0; k < ids.size(); ++k) dense = dense && ids[k] == k;
+    CHECK(dense);
+  }
+  INFO("water " << water_before << " -> " << water_after << ", spilled " << spilled << " from t = " << first);
+  CHECK(spilled > 0);
+  CHECK(water_before - water_after == spilled);
+  CHECK(first > 0.3);  // the slosh builds up first
+  H5::H5File f(path, H5F_ACC_RDONLY);
+  H5::Group frames = f.openGroup("/frames");
+  hsize_t first_n = 0, last_n = 0;
+  frames.openGroup("000000").openDataSet("kind").getSpace().getSimpleExtentDims(&first_n);
+  const std::string last = fmt::format("{:06d}", frames.getNumObjs() - 1);
+  frames.openGroup(last).openDataSet("kind").getSpace().getSimpleExtentDims(&last_n);
+  CHECK(first_n - last_n == spilled);
+  std::ifstream x(dir / "spill.xdmf");
+  const std::string xdmf((std::istreambuf_iterator<char>(x)), std::istreambuf_iterator<char>());
+  CHECK(xdmf.find(fmt::format("NumberOfElements=\"{}\"", first_n)) != std::string::npos);
+  CHECK(xdmf.find(fmt::format("NumberOfElements=\"{}\"", last_n)) != std::string::npos);
 }
