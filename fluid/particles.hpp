@@ -85,16 +85,15 @@ struct Particles {
   // keep every remaining particle's place relative to the others (water that spills out of the tank).
   template <class Drop>
   void remove(Drop&& drop) {
-    std::vector<std::uint32_t> order, rank(size() + 1, 0);
+    std::vector<char> keep(size());
+    std::vector<std::uint32_t> rank(size() + 1, 0);
     for (std::size_t i = 0; i < size(); ++i)
-      if (!drop(i)) order.push_back(static_cast<std::uint32_t>(i)), rank[id[i] + 1] = 1;
+      if ((keep[i] = !drop(i))) rank[id[i] + 1] = 1;
     for (std::size_t k = 0; k < size(); ++k) rank[k + 1] += rank[k];  // rank[old id] = new id
     std::vector<std::uint32_t> ids;
-    for (auto i : order) ids.push_back(rank[id[i]]);
-    retain([&, next = std::size_t{0}](std::size_t i) mutable {
-      if (next < order.size() && order[next] == i) return ++next, true;
-      return false;
-    });
+    for (std::size_t i = 0; i < size(); ++i)
+      if (keep[i]) ids.push_back(rank[id[i]]);
+    retain([&](std::size_t i) { return keep[i] != 0; });
     id.swap(ids);
   }
 

@@ -12,13 +12,13 @@ namespace {
 constexpr double omega = 2.0 / 3.0;  // Jacobi weight: damps the particle-scale error of a graph Laplacian
 // An aggregate's seed takes its strong neighbours only, those coupled by at least this fraction of the
 // row's strongest coupling: in 3D about 18 particles within some 2 spacings instead of all 70 within the
-// kernel's support. The smaller aggregates carry more of the smooth error: on the 3D flood CG took 2.7
-// times fewer iterations (docs/performance.md).
+// kernel's support. The smaller aggregates carry more of the smooth error: over the 3D flood's first 10 steps CG
+// took 466 iterations instead of 1265 (docs/performance.md).
 constexpr double strong_coupling = 0.1;
 // Coarse couplings weaker than this fraction of their rows' geometric mean diagonal are dropped and
 // lumped onto both diagonals (the rows' sums kept, so A_c stays a diagonally dominant M-matrix): the
 // smaller aggregates' coarse matrix filled in under the factorisation, which cost more than CG saved;
-// dropping these 60 % of its entries made the factorisation three times faster for 7 % more iterations.
+// dropping these 60 % of its entries made the factorisation 2.6 times faster for 8 % more iterations.
 constexpr double weak_coarse_coupling = 0.03;
 }
 

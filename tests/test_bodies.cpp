@@ -97,8 +97,8 @@ bodies:
 // Before the impact's impulse was kept out of the next step's wall condition it bounced back up
 // 0.14 m off the floor and spun at 16 rad/s. After landing it rises by round-off-driven jiggle only:
 // 0.6-2.0 mm over pressure tolerances 0.9-1.1e-6 (the same code), 0.8-3.1 mm with the compact
-// single-precision product and the smaller aggregates of the pressure solver; "no bounce" is held
-// at a tenth of the radius, 5 mm.
+// single-precision product alone and 1.2-2.0 mm with the smaller aggregates alone, 1.2 mm with both at
+// 1e-6; "no bounce" is held at a tenth of the radius, 5 mm.
 TEST_CASE("a heavy body sinks to the floor and stays on it", "[bodies][validation]") {
   const char* text = R"(name: sink
 dimension: 2
@@ -283,7 +283,7 @@ TEST_CASE("two bodies dropped onto each other come to rest stacked", "[bodies][v
 // against a weight of 141 N/m, one step apart), kicks it up 1-6 cm at random moments and can turn it
 // onto its side. The moments depend on round-off: over pressure tolerances of 0.7-1.2e-6 the drift of
 // the upper box from 0.8 s to 1.2 s was 0.2-32 mm with the pressure solver before the compact product
-// (4 mm at exactly 1e-6, which this test used to pass at), 3-80 mm after; at 1e-8 both turned it over.
+// (4 mm at exactly 1e-6, which this test used to pass at), 3-80 mm after; at 1e-8 and 9e-9 the solver before turned it over or threw it 6 cm up.
 // The lower box, pushed through the water and the contact, drifts with it (10.9 mm). The assertions are
 // the ones a resting stack must meet; they report when they fail.
 TEST_CASE("the upper of two stacked bodies stays at rest on the lower one", "[bodies][validation][!mayfail]") {

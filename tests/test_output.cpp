@@ -25,6 +25,13 @@ std::string string_attribute(const H5::H5Object& o, const std::string& name) {
 
 // Runs a 2D ISPH simulation to its end with its output (probes and bodies declared) in `path`,
 // closed when this returns.
+// A file of this name in the tests' output directory (made if missing).
+std::string output_file(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "flotsam_test_output";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
 void run_with_output(Simulation<2>& sim, const std::string& path) {
   const Scene& scene = sim.scene();
   RunAttributes attr{"test", to_yaml(scene), "isph", 2, 1000.0, scene.fluid.spacing, sim.smoothing_length(), scene.gravity};
@@ -35,9 +42,7 @@ void run_with_output(Simulation<2>& sim, const std::string& path) {
 }  // namespace
 
 TEST_CASE("HDF5 output layout and XDMF sidecar", "[output]") {
-  const auto dir = std::filesystem::temp_directory_path() / "flotsam_test_output";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "run.h5").string();
+  const std::string path = output_file("run.h5");
   const Scene scene = load_scene(FLOTSAM_SOURCE_DIR "/scenes/hydrostatic_2d.yaml",
                                  {"time.end=0.05", "output.every=0.02", "output.fields=[position, pressure, kind]"});
   std::size_t steps = 0, particles = 0;
@@ -85,7 +90,7 @@ TEST_CASE("HDF5 output layout and XDMF sidecar", "[output]") {
     CHECK(n == steps);
   }
   // every DataItem of the XDMF names an existing dataset with the declared dimensions
-  std::ifstream x((dir / "run.xdmf").string());
+  std::ifstream x(output_file("run.xdmf"));
   REQUIRE(x);
   std::stringstream ss;
   ss << x.rdbuf();
@@ -107,15 +112,13 @@ TEST_CASE("HDF5 output layout and XDMF sidecar", "[output]") {
     CHECK(declared == std::string((*it)[1]));
   }
   CHECK(items == 4 * 3);  // position, pressure, kind in each frame
-  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(std::filesystem::path(path).parent_path());
 }
 
 // A run with a body and a probe: /bodies/<name> with a row per step and at t = 0, its attributes, the
 // body index of each particle in the frames, the probe's series and the coupling statistics.
 TEST_CASE("HDF5 output of bodies and probes", "[output][bodies]") {
-  const auto dir = std::filesystem::temp_directory_path() / "flotsam_test_output";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "bodies.h5").string();
+  const std::string path = output_file("bodies.h5");
   const char* text = R"(name: out
 dimension: 2
 fluid: { model: isph, spacing: 0.02 }
@@ -171,9 +174,7 @@ output: { every: 0.005 }
 // An obstacle: /obstacles/<name> with its body index in the frames, and its force and contact probes
 // as T x 3 tables beside a scalar probe, with kind and unit attributes.
 TEST_CASE("HDF5 output of obstacles and vector probes", "[output][obstacles]") {
-  const auto dir = std::filesystem::temp_directory_path() / "flotsam_test_output";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "obstacles.h5").string();
+  const std::string path = output_file("obstacles.h5");
   const char* text = R"(name: out
 dimension: 2
 fluid: { model: isph, spacing: 0.02 }
@@ -236,9 +237,7 @@ output: { every: 0.005 }
 // 1 s over pressure tolerances 0.9-1.1e-6). Water out of the domain below the walls' top still stops
 // the run (the passive solid's test, test_passive_solid.cpp).
 TEST_CASE("water that spills over a wall's top leaves the run, which goes on", "[output]") {
-  const auto dir = std::filesystem::temp_directory_path() / "flotsam_test_output";
-  std::filesystem::create_directories(dir);
-  const std::string path = (dir / "spill.h5").string();
+  const std::string path = output_file("spill.h5");
   const char* text = R"(name: spill
 dimension: 2
 fluid: { model: isph, spacing: 0.01 }
@@ -278,7 +277,7 @@ output: { every: 0.1, fields: [position, kind] }
   const std::string last = fmt::format("{:06d}", frames.getNumObjs() - 1);
   frames.openGroup(last).openDataSet("kind").getSpace().getSimpleExtentDims(&last_n);
   CHECK(first_n - last_n == spilled);
-  std::ifstream x(dir / "spill.xdmf");
+  std::ifstream x(output_file("spill.xdmf"));
   const std::string xdmf((std::istreambuf_iterator<char>(x)), std::istreambuf_iterator<char>());
   CHECK(xdmf.find(fmt::format("NumberOfElements=\"{}\"", first_n)) != std::string::npos);
   CHECK(xdmf.find(fmt::format("NumberOfElements=\"{}\"", last_n)) != std::string::npos);
