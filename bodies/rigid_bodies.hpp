@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bullet_world.hpp"
+#include "interface_quasi_newton.hpp"
 #include "passive_solid.hpp"
 #include "particles.hpp"
 #include "shape.hpp"
@@ -106,7 +107,7 @@ class RigidBodies {
   // Strong coupling, one sub-iteration: the accelerations that the last wrench (with the contacts the
   // bodies are expected to keep) implies, against the trial ones; returns the largest residual, m/s^2
   // (angular accelerations times the body's radius of gyration). The trial accelerations are then
-  // updated with Aitken's relaxation and given to the body particles.
+  // updated by interface quasi-Newton (interface_quasi_newton.hpp) and given to the body particles.
   bool any_strong() const;
   void start_iterations();
   double relax(Particles<Dim>& p);
@@ -128,10 +129,11 @@ class RigidBodies {
   std::vector<std::pair<int, Vec3>> tank_walls_;     // Bullet's index and rest centre of each tank wall
   std::vector<std::size_t> of_bullet_;               // Bullet's body index -> the body's index here
   std::vector<Vec3> scratch_contacts_;               // per Bullet body
-  // Aitken: the trial accelerations and residuals, stacked (a, alpha * gyration) per body, the last
-  // residual and the relaxation (carried from step to step); the step's best trial
-  Eigen::VectorXd trial_, residual_, last_residual_, best_trial_;
-  double omega_ = 0.5, best_residual_ = 0;
+  // The trial accelerations and residuals, stacked (a, alpha * gyration) per body, the step's best
+  // trial, and the weights (body masses) of the quasi-Newton update's norm
+  Eigen::VectorXd trial_, residual_, best_trial_, weight_;
+  InterfaceQuasiNewton quasi_newton_;
+  double best_residual_ = 0;
   int iteration_ = 0;
   std::size_t worst_ = 0;
   void give_trial(Particles<Dim>& p);  // the trial accelerations to the bodies and their particles

@@ -262,7 +262,7 @@ void Simulation<Dim>::assemble_isph_stages() {
     // hand-off is unstable once the added mass exceeds the body's mass).
     add("strong_coupling",
         "sub-iterations: PPE (seed 000 eq. (1)) assembled and solved with the bodies' trial accelerations, "
-        "fluid wrench, Aitken-relaxed update, until the accelerations agree; " + solve_what,
+        "fluid wrench, quasi-Newton update (IQN-ILS with the last steps' pairs), until the accelerations agree; " + solve_what,
         [this, &f] {
           bodies_->start_iterations();
           // in units of |g|; without gravity, of the standard gravity (a zero tolerance never converges)
@@ -290,7 +290,7 @@ void Simulation<Dim>::assemble_isph_stages() {
               // The step goes on with its best iterate, its pressure solved again, as implicit coupling
               // codes go on at their limit, and the run says so at the end. (Water clipped at zero
               // pressure in a film between a light body and a wall makes the map non-smooth, and
-              // Aitken's relaxation does not always converge within the limit: docs/methods.md.)
+              // the update does not always converge within the limit: docs/methods.md.)
               const double best = bodies_->restore_best(particles_);
               f.pressure_poisson_update_bodies();
               f.pressure_poisson_solve();
