@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+
+#include <omp.h>
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Sparse>
@@ -23,10 +26,16 @@ constexpr double weak_coarse_coupling = 0.03;
 }
 
 struct TwoLevelPreconditioner::Impl {
-  std::vector<Eigen::Triplet<double>> triplets;
+  struct Scratch {  // per thread: its columns' entries (row, value), a slot per aggregate, the lumped sums
+    std::vector<std::pair<std::int32_t, double>> entries, touched;
+    std::vector<std::int32_t> slot;
+    std::vector<double> lumped;
+  };
+  std::vector<Scratch> scratch;
+  std::vector<std::uint32_t> cursor, column_count;
   Eigen::SparseMatrix<double> coarse;
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
-  Eigen::VectorXd rc, ec, lumped;
+  Eigen::VectorXd rc, ec, diagonal;
 };
 
 TwoLevelPreconditioner::TwoLevelPreconditioner(bool additive) : impl_(std::make_unique<Impl>()), additive_(additive) {}
@@ -66,8 +75,20 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
     aggregate_[i] = best >= 0 ? best : next++;
   }
   coarse_ = static_cast<std::size_t>(next);
+  if (!additive_) build_ap(A);  // the multiplicative cycle's second residual
+  build_coarse(A);
+  if (coarse_ == 0) return true;
+  auto& C = impl_->coarse;
+  impl_->llt.compute(C);
+  t_.resize(n);
+  impl_->rc.resize(static_cast<Eigen::Index>(coarse_));
+  return impl_->llt.info() == Eigen::Success;
+}
+
+void TwoLevelPreconditioner::build_ap(const SystemMatrix& A) {
   // A P: row i's entries summed per aggregate (a row touches a few aggregates), one slot per entry of
   // A's row at most, filled in parallel
+  const std::size_t n = A.rows;
   ap_stride_ = A.stride + 1;
   ap_count_.resize(n);
   if (ap_aggregate_.size() < n * ap_stride_) {
@@ -94,31 +115,101 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
     for (std::uint32_t k = 0; k < A.count[i]; ++k) add(aggregate_[A.column[o + k]], A.value[o + k]);
     ap_count_[i] = c;
   }
-  // A_c = P^T (A P), lower triangle: row i's entry for aggregate a adds to (a_i, a) when a_i >= a.
-  auto& t = impl_->triplets;
-  t.clear();
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t e = i * ap_stride_; e < i * ap_stride_ + ap_count_[i]; ++e)
-      if (aggregate_[i] >= ap_aggregate_[e]) t.emplace_back(aggregate_[i], ap_aggregate_[e], ap_value_[e]);
-  auto& C = impl_->coarse;
-  C.resize(static_cast<Eigen::Index>(coarse_), static_cast<Eigen::Index>(coarse_));
-  C.setFromTriplets(t.begin(), t.end());
-  if (coarse_ == 0) return true;
-  // weak couplings lumped onto the diagonal (C holds the lower triangle: each coupling once)
-  impl_->lumped.setZero(static_cast<Eigen::Index>(coarse_));
-  const Eigen::VectorXd d = C.diagonal();
-  for (Eigen::Index col = 0; col < C.outerSize(); ++col)
-    for (Eigen::SparseMatrix<double>::InnerIterator it(C, col); it; ++it)
-      if (it.row() != it.col() && -it.value() < weak_coarse_coupling * std::sqrt(d[it.row()] * d[it.col()])) {
-        impl_->lumped[it.row()] += it.value(), impl_->lumped[it.col()] += it.value();
-        it.valueRef() = 0.0;
+}
+
+void TwoLevelPreconditioner::build_coarse(const SystemMatrix& A) {
+  // A_c = P^T A P, its lower triangle column by column: aggregate a's column gathers its member rows'
+  // entries towards aggregates b >= a. Each thread builds a contiguous range of columns (static
+  // schedule), so its entries, concatenated in thread order, are the matrix in column order.
+  const std::size_t n = A.rows, nc = coarse_;
+  auto& im = *impl_;
+  member_start_.assign(nc + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) ++member_start_[aggregate_[i] + 1];
+  for (std::size_t a = 0; a < nc; ++a) member_start_[a + 1] += member_start_[a];
+  member_.resize(n);
+  {
+    std::vector<std::uint32_t>& next = im.cursor;
+    next.assign(member_start_.begin(), member_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) member_[next[aggregate_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+  const std::ptrdiff_t columns = static_cast<std::ptrdiff_t>(nc);
+  im.diagonal.resize(static_cast<Eigen::Index>(nc));
+  im.scratch.resize(omp_get_max_threads());
+  for (auto& s : im.scratch) s.entries.clear(), s.lumped.clear();  // a thread that does not run adds nothing
+  im.column_count.resize(nc);
+#pragma omp parallel if (columns > parallel_rows / 16)
+  {
+    auto& s = im.scratch[omp_get_thread_num()];
+    s.slot.assign(nc, -1);
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t a = 0; a < columns; ++a) {
+      s.touched.clear();
+      double d = 0;
+      for (std::uint32_t m = member_start_[a]; m < member_start_[a + 1]; ++m) {
+        const std::uint32_t i = member_[m];
+        d += A.diagonal[i];
+        const std::size_t o = static_cast<std::size_t>(i) * A.stride;
+        for (std::uint32_t k = 0; k < A.count[i]; ++k) {
+          const std::int32_t b = aggregate_[A.column[o + k]];
+          if (b <= a) {
+            if (b == a) d += A.value[o + k];
+            continue;
+          }
+          if (s.slot[b] < 0) {
+            s.slot[b] = static_cast<std::int32_t>(s.touched.size());
+            s.touched.push_back({b, 0.0});
+          }
+          s.touched[s.slot[b]].second += A.value[o + k];
+        }
       }
-  C.prune(0.0, 0.0);
-  for (Eigen::Index a = 0; a < C.outerSize(); ++a) C.coeffRef(a, a) += impl_->lumped[a];
-  impl_->llt.compute(C);
-  t_.resize(n);
-  impl_->rc.resize(static_cast<Eigen::Index>(coarse_));
-  return impl_->llt.info() == Eigen::Success;
+      im.diagonal[a] = d;
+      std::sort(s.touched.begin(), s.touched.end());
+      s.entries.push_back({static_cast<std::int32_t>(a), 0.0});  // the diagonal, set below
+      for (const auto& e : s.touched) s.slot[e.first] = -1, s.entries.push_back(e);
+      im.column_count[a] = static_cast<std::uint32_t>(s.touched.size() + 1);
+    }
+#pragma omp barrier
+    // Couplings weaker than weak_coarse_coupling of their diagonals' geometric mean are lumped onto
+    // both diagonals (the rows' sums kept, so A_c stays a diagonally dominant M-matrix), now that all
+    // diagonals are known; each thread compacts its own columns.
+    s.lumped.assign(nc, 0.0);
+    std::size_t kept = 0, e = 0;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t a = 0; a < columns; ++a) {
+      const std::uint32_t count = im.column_count[a];
+      std::uint32_t left = 0;
+      for (std::uint32_t c = 0; c < count; ++c, ++e) {
+        const auto [b, v] = s.entries[e];
+        if (b != a && -v < weak_coarse_coupling * std::sqrt(im.diagonal[a] * im.diagonal[b])) {
+          s.lumped[a] += v, s.lumped[b] += v;
+          continue;
+        }
+        s.entries[kept++] = s.entries[e];
+        ++left;
+      }
+      im.column_count[a] = left;
+    }
+    s.entries.resize(kept);
+  }
+  std::size_t nnz = 0;
+  for (const auto& s : im.scratch) nnz += s.entries.size();
+  auto& C = im.coarse;
+  C.resize(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(nc));
+  C.resizeNonZeros(static_cast<Eigen::Index>(nnz));
+  int* outer = C.outerIndexPtr();
+  int* inner = C.innerIndexPtr();
+  double* value = C.valuePtr();
+  outer[0] = 0;
+  for (std::size_t a = 0; a < nc; ++a) outer[a + 1] = outer[a] + static_cast<int>(im.column_count[a]);
+  std::size_t e = 0;
+  for (const auto& s : im.scratch)
+    for (const auto& [b, v] : s.entries) inner[e] = b, value[e] = v, ++e;
+  for (std::size_t a = 0; a < nc; ++a) {
+    double lumped = 0;
+    for (const auto& s : im.scratch)
+      if (!s.lumped.empty()) lumped += s.lumped[a];
+    value[outer[a]] = im.diagonal[static_cast<Eigen::Index>(a)] + lumped;  // each column starts on its diagonal
+  }
 }
 
 void TwoLevelPreconditioner::apply(const SystemMatrix& A, const SymmetricProduct& product, const std::vector<double>& r,

@@ -157,9 +157,11 @@ bodies:
 
 // The floating box of the Bullet issue (tests/test_bodies.cpp), as a passive solid: the 0.2 x 0.1 m box of
 // density ratio 0.5 dropped with its bottom at the surface of water 0.3 m deep, with the same zones and
-// eddy viscosity, comes to rest at its Archimedes draft (within 3 %) and height (0.3167 m). Measured on
-// 2 threads, over 3-4 s: draft 0.0512 m (+2.4 %), mean centre 0.3169 m, range 6.2 mm, mean speed
-// 0.016 m/s; 21 s wall against 70 s for the Bullet box (no sub-iterations).
+// eddy viscosity, comes to rest at its Archimedes draft (within 5 %, as the Bullet box: its spread over
+// round-off realisations is there) and height (0.3167 m). Measured over 3-4 s in 5 runs (pressure
+// tolerances 0.8-1.2e-6, two builds, 1 thread): draft 0.0498-0.0522 m (-0.4 % to +4.3 %), mean centre
+// 0.3169-0.3176 m, range 5.0-7.0 mm, mean speed 0.017-0.025 m/s; 21 s wall against 70 s for the Bullet
+// box (no sub-iterations).
 TEST_CASE("a passive solid box dropped from the surface comes to rest at its Archimedes draft", "[passive_solid][validation]") {
   Simulation<2> sim(load_scene_text(cases::drop_scene("koshizuka-oka"), "drop.yaml"));
   REQUIRE_FALSE(sim.bodies()->has_bullet());
@@ -167,7 +169,7 @@ TEST_CASE("a passive solid box dropped from the surface comes to rest at its Arc
   const auto [lowest, highest, speed, draft] = cases::run_drop(sim);
   INFO("over 3-4 s: centre " << lowest << "-" << highest << " m (at rest 0.3167 m), mean speed " << speed
                              << " m/s, mean draft " << draft << " m (Archimedes 0.05 m)");
-  CHECK(draft == Approx(0.05).epsilon(0.03));
+  CHECK(draft == Approx(0.05).epsilon(0.05));
   CHECK(0.5 * (lowest + highest) == Approx(0.3167).margin(0.0015));
   CHECK(highest - lowest < 0.01);
   CHECK(speed < 0.04);

@@ -72,6 +72,16 @@ void check_solvers() {
   for (std::size_t r = 0; r < A.rows; ++r) err2 = std::max(err2, std::abs(x2[r] - exact[r]));
   CHECK(err2 / norm < 1e-6);
   CHECK(r2.iterations < 0.6 * rc.iterations);
+  // the additive form: the same answer, in more iterations than the multiplicative one's but fewer than Jacobi's
+  std::vector<double> x3(A.rows, 0.0);
+  ConjugateGradient cg3(1e-10, 5000, true, true);
+  const SolveReport r3 = cg3.solve(A, b, x3);
+  INFO("additive two-level " << r3.iterations);
+  CHECK(r3.converged);
+  double err3 = 0;
+  for (std::size_t r = 0; r < A.rows; ++r) err3 = std::max(err3, std::abs(x3[r] - exact[r]));
+  CHECK(err3 / norm < 1e-6);
+  CHECK(r3.iterations < rc.iterations);
   std::vector<double> y(A.rows, 0.0);
   CholmodSolver chol;
   const SolveReport rd = chol.solve(A, b, y);

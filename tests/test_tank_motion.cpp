@@ -256,10 +256,10 @@ TEST_CASE("forced sway far from resonance: the wall waves of linear theory, ISPH
 
 // The first sloshing mode of a tank left to slosh freely: the 0.6 m tank with water 0.3 m deep is pushed
 // by one smooth pulse, d = A (1 - cos(2 pi t / T)) / 2 for one linear period T = 2 pi / w_1 (A = 0.01 m),
-// then stands still. The period of the free slosh, from the upward zero crossings of the difference of
-// the two wall probes (odd modes only) over the next four periods, against linear theory,
-// w_1^2 = g k tanh(k h), k = pi / L: within 3 % (issue 6). Measured (2 threads): 0.9133 s against
-// 0.9154 s (-0.23 %), 4 crossings, the wall-to-wall difference up to 41 mm.
+// then stands still. The period of the free slosh, from the zero crossings of the difference of the two
+// wall probes (odd modes only) over the first two periods after the pulse, against linear theory,
+// w_1^2 = g k tanh(k h), k = pi / L: within 3 % (issue 6). Measured (1 thread, two builds): 0.9055 and
+// 0.9064 s against 0.9154 s (-1.0 %), the wall-to-wall difference up to 40 mm.
 TEST_CASE("the first sloshing mode of a free-oscillating tank has the period of linear theory", "[tank_motion][validation]") {
   const double pi = std::numbers::pi, L = 0.6, h = 0.3, k = pi / L, w1 = std::sqrt(9.81 * k * std::tanh(k * h));
   const double T = 2 * pi / w1, end = 5 * T;
@@ -273,20 +273,32 @@ TEST_CASE("the first sloshing mode of a free-oscillating tank has the period of 
   const std::string path = write_table("pulse.csv", rows.str());
   const std::string text = sloshing_tank(end, "{ kind: table, quantity: translation, file: " + path + " }");
   Simulation<2> sim(load_scene_text(text, "free.yaml"));
+  // Zero crossings both ways, each counted once the difference has been 3 mm on the other side since the
+  // last one (the probes' levels are noisy at the millimetre scale): half periods, over the first two
+  // periods after the pulse. The slosh decays, and the later crossings shift with the round-off: from
+  // all the upward ones two realisations gave 0.904 and 0.943 s, from the first five crossings both
+  // 0.906 s.
   std::vector<double> crossings;
   double last = 0, last_t = 0, largest = 0;
+  int side = 0;  // -1 or +1 once the difference has been beyond 3 mm that way
   while (sim.time() < end - 1e-12) {
     sim.step();
     const double odd = sim.probe_values()[0] - sim.probe_values()[1];
     if (sim.time() > T) {
       largest = std::max(largest, std::abs(odd));
-      if (last < 0 && odd >= 0) crossings.push_back(last_t + (sim.time() - last_t) * (-last) / (odd - last));
+      if (side < 0 && last < 0 && odd >= 0) crossings.push_back(last_t + (sim.time() - last_t) * (-last) / (odd - last)), side = 0;
+      if (side > 0 && last > 0 && odd <= 0) crossings.push_back(last_t + (sim.time() - last_t) * last / (last - odd)), side = 0;
+      if (odd < -0.003) side = -1;
+      if (odd > 0.003) side = 1;
     }
     last = odd, last_t = sim.time();
   }
-  REQUIRE(crossings.size() >= 3);
-  const double period = (crossings.back() - crossings.front()) / (crossings.size() - 1);
-  INFO(crossings.size() << " upward crossings; free period " << period << " s, linear theory " << T
+  REQUIRE(crossings.size() >= 5);
+  const double period = (crossings[4] - crossings[0]) / 2;
+  std::ostringstream at;
+  for (double c : crossings) at << " " << c;
+  INFO("crossings at" << at.str() << " s");
+  INFO(crossings.size() << " crossings; free period " << period << " s, linear theory " << T
                         << " s; largest left - right difference " << largest << " m");
   CHECK(period == Approx(T).epsilon(0.03));
   CHECK(largest > 0.005);  // it does slosh: the pulse is no small push
