@@ -167,13 +167,20 @@ inline double velocity_divergence(const Particles<Dim>& p, const NeighbourList<D
 // L_i sum_j V (phi_j - phi_i) grad_i W_ij is exact for linear phi even where the support is cut (at the
 // free surface the uncorrected gradient is about half the true one and the surface sinks). Where M is
 // nearly singular (spray with few neighbours) the identity is kept.
+// Whether the symmetric m's smallest eigenvalue exceeds lambda: m - lambda I has a Cholesky factor
+// (Sylvester). A few flops, where the closed-form eigenvalues of a 3x3 take trigonometric functions; run
+// for every particle in every step.
+template <int Dim>
+bool smallest_eigenvalue_above(const Eigen::Matrix<double, Dim, Dim>& m, double lambda) {
+  using M = Eigen::Matrix<double, Dim, Dim>;
+  return Eigen::LLT<M>(M(m - lambda * M::Identity())).info() == Eigen::Success;
+}
+
 template <int Dim>
 Eigen::Matrix<double, Dim, Dim> correction_of(const Eigen::Matrix<double, Dim, Dim>& m) {
   using M = Eigen::Matrix<double, Dim, Dim>;
   // Full support gives M = I (half of it at a flat surface); below a quarter in any direction, do not amplify.
-  Eigen::SelfAdjointEigenSolver<M> eig;
-  eig.computeDirect(m, Eigen::EigenvaluesOnly);  // closed form for 2x2 and 3x3
-  return eig.eigenvalues().minCoeff() > 0.25 ? M(m.inverse()) : M(M::Identity());
+  return smallest_eigenvalue_above<Dim>(m, 0.25) ? M(m.inverse()) : M(M::Identity());
 }
 
 template <int Dim>
@@ -239,9 +246,7 @@ inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const NeighbourList<D
     const Vec<Dim> mean = m.template block<Dim, 1>(1, 0) / m(0, 0);
     const Eigen::Matrix<double, Dim, Dim> spread =
         m.template block<Dim, Dim>(1, 1) / m(0, 0) - mean * mean.transpose();
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, Dim, Dim>> eig;
-    eig.computeDirect(spread, Eigen::EigenvaluesOnly);
-    if (eig.eigenvalues().minCoeff() > 0.02 * k.h() * k.h()) {
+    if (smallest_eigenvalue_above<Dim>(spread, 0.02 * k.h() * k.h())) {
       const double a = m.ldlt().solve(rhs)[0];
       if (std::isfinite(a)) fitted = a;
     }
