@@ -1,5 +1,6 @@
 #include "particle_shifting.hpp"
 
+#include <atomic>
 #include <cmath>
 
 #include "sph.hpp"
@@ -13,13 +14,16 @@ void ParticleShifting<Dim>::apply(Particles<Dim>& p, const NeighbourList<Dim>& n
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   shift_.resize(n);
   near_surface_.resize(n);
-  // The surface zone: free-surface particles and their water neighbours.
+  // The surface zone: free-surface particles and their water neighbours, marked from the surface's side
+  // (a tenth of the water): the pairs of fluid particles are in both lists.
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t i = 0; i < n; ++i) near_surface_[i] = p.free_surface[i];
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    bool near = p.free_surface[i];
-    if (!near && p.kind[i] == ParticleKind::water)
-      for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>&, double) { near = near || p.free_surface[j]; });
-    near_surface_[i] = near;
+    if (!p.free_surface[i]) continue;
+    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>&, double) {
+      if (p.kind[j] == ParticleKind::water) std::atomic_ref<std::uint8_t>(near_surface_[j]).store(1, std::memory_order_relaxed);
+    });
   }
   const double h = k.h(), w_dx = k.W(dx), cap = par_.max_shift * dx;
 #pragma omp parallel for schedule(static)
