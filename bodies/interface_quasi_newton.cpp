@@ -2,77 +2,88 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
 namespace flotsam {
 
 void InterfaceQuasiNewton::start_step() {
   ++step_;
   iteration_ = 0;
-  while (!pairs_.empty() && pairs_.back().step < step_ - reuse_) pairs_.pop_back();
+  while (!order_.empty() && pool_[order_.back()].step < step_ - reuse_) drop_oldest();
 }
 
-Eigen::VectorXd InterfaceQuasiNewton::next(const Eigen::VectorXd& x, const Eigen::VectorXd& x_tilde,
-                                           const Eigen::VectorXd& weight) {
-  const Eigen::VectorXd r = x_tilde - x;
+void InterfaceQuasiNewton::drop_oldest() {
+  free_.push_back(order_.back());
+  order_.pop_back();
+}
+
+void InterfaceQuasiNewton::next(const Eigen::VectorXd& x, const Eigen::VectorXd& x_tilde, const Eigen::VectorXd& weight,
+                                Eigen::VectorXd& out) {
+  r_ = x_tilde - x;
   if (iteration_ > 0) {
-    Pair pair{r - last_r_, x_tilde - last_x_tilde_, step_};
+    if (free_.empty()) {
+      free_.push_back(pool_.size());
+      pool_.emplace_back();
+    }
+    Pair& pair = pool_[free_.back()];
+    pair.dr = r_ - last_r_;
+    pair.dx_tilde = x_tilde - last_x_tilde_;
+    pair.step = step_;
     const double d2 = pair.dr.squaredNorm();
     if (d2 > 0) {
       omega_ = std::clamp(-omega_ * last_r_.dot(pair.dr) / d2, -2.0, 2.0);
-      pairs_.push_front(std::move(pair));
+      order_.insert(order_.begin(), free_.back());
+      free_.pop_back();
     }
   }
-  last_r_ = r, last_x_tilde_ = x_tilde;
+  last_r_ = r_, last_x_tilde_ = x_tilde;
   ++iteration_;
-  Eigen::VectorXd out;
-  if (update(x, x_tilde, r, weight, out)) return out;
+  if (update(x, x_tilde, weight, out)) return;
   // the older steps' pairs modelled another regime: this step's own, or relaxation
-  while (!pairs_.empty() && pairs_.back().step != step_) pairs_.pop_back();
-  if (update(x, x_tilde, r, weight, out)) return out;
-  pairs_.clear();
-  return x + omega_ * r;
+  while (!order_.empty() && pool_[order_.back()].step != step_) drop_oldest();
+  if (update(x, x_tilde, weight, out)) return;
+  while (!order_.empty()) drop_oldest();
+  out = x + omega_ * r_;
 }
 
-bool InterfaceQuasiNewton::update(const Eigen::VectorXd& x, const Eigen::VectorXd& x_tilde, const Eigen::VectorXd& r,
-                                  const Eigen::VectorXd& weight, Eigen::VectorXd& out) const {
-  if (pairs_.empty()) return false;
+bool InterfaceQuasiNewton::update(const Eigen::VectorXd& x, const Eigen::VectorXd& x_tilde, const Eigen::VectorXd& weight,
+                                  Eigen::VectorXd& out) {
+  if (order_.empty()) return false;
   const Eigen::Index n = x.size();
-  const Eigen::VectorXd s = weight.cwiseSqrt();
+  s_ = weight.cwiseSqrt();
+  if (static_cast<Eigen::Index>(q_.size()) != n) q_.assign(n, Eigen::VectorXd(n));
+  R_.resize(n, n);
+  coef_.resize(n);
+  kept_.clear();
   // Modified Gram-Schmidt over the pairs, newest first; a pair nearly in the span of newer ones is
   // skipped (it would only amplify noise).
-  std::vector<Eigen::VectorXd> q;
-  std::vector<std::size_t> kept;
-  Eigen::MatrixXd R = Eigen::MatrixXd::Zero(n, n);
-  for (std::size_t c = 0; c < pairs_.size() && static_cast<Eigen::Index>(q.size()) < n; ++c) {
-    Eigen::VectorXd v = s.cwiseProduct(pairs_[c].dr);
-    const double norm0 = v.norm();
+  Eigen::Index m = 0;
+  for (std::size_t c = 0; c < order_.size() && m < n; ++c) {
+    v_ = s_.cwiseProduct(pool_[order_[c]].dr);
+    const double norm0 = v_.norm();
     if (norm0 == 0) continue;
-    Eigen::VectorXd coef(q.size());
-    for (std::size_t k = 0; k < q.size(); ++k) {
-      coef[k] = q[k].dot(v);
-      v -= coef[k] * q[k];
+    for (Eigen::Index k = 0; k < m; ++k) {
+      coef_[k] = q_[k].dot(v_);
+      v_ -= coef_[k] * q_[k];
     }
-    const double norm = v.norm();
+    const double norm = v_.norm();
     if (norm < 1e-2 * norm0) continue;
-    const std::size_t j = q.size();
-    for (std::size_t k = 0; k < j; ++k) R(k, j) = coef[k];
-    R(j, j) = norm;
-    q.push_back(v / norm);
-    kept.push_back(c);
+    for (Eigen::Index k = 0; k < m; ++k) R_(k, m) = coef_[k];
+    R_(m, m) = norm;
+    q_[m] = v_ / norm;
+    kept_.push_back(order_[c]);
+    ++m;
   }
-  const Eigen::Index m = static_cast<Eigen::Index>(q.size());
   if (m == 0) return false;
   // alpha minimises |V alpha + r| (weighted): R alpha = -Q^T r
-  Eigen::VectorXd rhs(m);
-  const Eigen::VectorXd rw = s.cwiseProduct(r);
-  for (Eigen::Index k = 0; k < m; ++k) rhs[k] = -q[k].dot(rw);
-  const Eigen::VectorXd alpha = R.topLeftCorner(m, m).triangularView<Eigen::Upper>().solve(rhs);
+  rw_ = s_.cwiseProduct(r_);
+  alpha_.resize(n);
+  for (Eigen::Index k = 0; k < m; ++k) alpha_[k] = -q_[k].dot(rw_);
+  R_.topLeftCorner(m, m).triangularView<Eigen::Upper>().solveInPlace(alpha_.head(m));
   out = x_tilde;
-  for (Eigen::Index k = 0; k < m; ++k) out += alpha[k] * pairs_[kept[k]].dx_tilde;
+  for (Eigen::Index k = 0; k < m; ++k) out += alpha_[k] * pool_[kept_[k]].dx_tilde;
   if (!out.allFinite()) return false;
   // the Newton step of an affine map with positive added mass is no longer than the residual
-  return s.cwiseProduct(out - x).norm() <= 2.0 * rw.norm();
+  return s_.cwiseProduct(out - x).norm() <= 2.0 * rw_.norm();
 }
 
 }  // namespace flotsam

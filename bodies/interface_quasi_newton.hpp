@@ -12,7 +12,7 @@
 // by relaxation.
 #pragma once
 #include <Eigen/Dense>
-#include <deque>
+#include <vector>
 
 namespace flotsam {
 
@@ -22,25 +22,34 @@ class InterfaceQuasiNewton {
   explicit InterfaceQuasiNewton(int reuse = 8) : reuse_(reuse) {}
 
   void start_step();
-  // The next trial from the current trial x and the map's output x_tilde = A(x); weight: per unknown,
-  // the weight of the norm in which the update's length is judged (the body's mass).
-  Eigen::VectorXd next(const Eigen::VectorXd& x, const Eigen::VectorXd& x_tilde, const Eigen::VectorXd& weight);
-  int columns() const { return static_cast<int>(pairs_.size()); }
+  // The next trial (into out, not x) from the current trial x and the map's output x_tilde = A(x);
+  // weight: per unknown, the weight of the norm in which the update's length is judged (the body's mass).
+  void next(const Eigen::VectorXd& x, const Eigen::VectorXd& x_tilde, const Eigen::VectorXd& weight,
+            Eigen::VectorXd& out);
 
  private:
   struct Pair {
     Eigen::VectorXd dr, dx_tilde;  // differences of residuals and of outputs between two iterations
-    long step;
+    long step = 0;
   };
-  bool update(const Eigen::VectorXd& x, const Eigen::VectorXd& x_tilde, const Eigen::VectorXd& r,
-              const Eigen::VectorXd& weight, Eigen::VectorXd& out) const;
+  bool update(const Eigen::VectorXd& x, const Eigen::VectorXd& x_tilde, const Eigen::VectorXd& weight,
+              Eigen::VectorXd& out);
+  void drop_oldest();
 
   int reuse_;
   long step_ = 0;
   int iteration_ = 0;
   double omega_ = 0.5;  // relaxation when no pair is at hand (Aitken's, carried over the steps)
-  std::deque<Pair> pairs_;  // newest first
-  Eigen::VectorXd last_r_, last_x_tilde_;
+  // The pairs live in a pool whose slots are reused, so that a step allocates nothing once the pool has
+  // grown to the pairs of `reuse` steps; order_ holds their slots, newest first.
+  std::vector<Pair> pool_;
+  std::vector<std::size_t> order_, free_;
+  Eigen::VectorXd r_, last_r_, last_x_tilde_;
+  // update()'s scratch: the orthonormalised pairs, R, the kept pairs' slots
+  std::vector<Eigen::VectorXd> q_;
+  std::vector<std::size_t> kept_;
+  Eigen::MatrixXd R_;
+  Eigen::VectorXd s_, v_, coef_, rw_, alpha_;
 };
 
 }  // namespace flotsam

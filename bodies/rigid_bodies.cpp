@@ -505,7 +505,9 @@ double RigidBodies<Dim>::relax(Particles<Dim>& p) {
     for (std::size_t b = 0; b < nb; ++b) weight_.segment<6>(6 * b).setConstant(bodies_[b].mass / heaviest);
   }
   ++iteration_;
-  trial_ = quasi_newton_.next(trial_, trial_ + residual_, weight_);
+  x_tilde_ = trial_ + residual_;
+  quasi_newton_.next(trial_, x_tilde_, weight_, next_trial_);
+  trial_.swap(next_trial_);
   give_trial(p);
   return largest;
 }

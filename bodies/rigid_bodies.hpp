@@ -130,8 +130,9 @@ class RigidBodies {
   std::vector<std::size_t> of_bullet_;               // Bullet's body index -> the body's index here
   std::vector<Vec3> scratch_contacts_;               // per Bullet body
   // The trial accelerations and residuals, stacked (a, alpha * gyration) per body, the step's best
-  // trial, and the weights (body masses) of the quasi-Newton update's norm
-  Eigen::VectorXd trial_, residual_, best_trial_, weight_;
+  // trial, and the weights (body masses) of the quasi-Newton update's norm; the map's output and the
+  // next trial
+  Eigen::VectorXd trial_, residual_, best_trial_, weight_, x_tilde_, next_trial_;
   InterfaceQuasiNewton quasi_newton_;
   double best_residual_ = 0;
   int iteration_ = 0;

@@ -39,7 +39,9 @@ int iterate(InterfaceQuasiNewton& qn, const AffineMap& map, Eigen::VectorXd& x, 
   for (int k = 1; k <= limit; ++k) {
     const Eigen::VectorXd xt = map(x);
     if ((xt - x).cwiseAbs().maxCoeff() <= tol) return k;
-    x = qn.next(x, xt, w);
+    Eigen::VectorXd next;
+    qn.next(x, xt, w, next);
+    x = next;
   }
   return limit + 1;
 }
@@ -96,7 +98,8 @@ TEST_CASE("the coupling's quasi-Newton update survives a change of regime and no
         seed = (seed * 1103515245 + 12345) & 0x7fffffff;
         xt[i] += 1e-3 * (seed / double(0x7fffffff) - 0.5);
       }
-      const Eigen::VectorXd next = qn.next(x, xt, w);
+      Eigen::VectorXd next;
+      qn.next(x, xt, w, next);
       longest = std::max(longest, (next - x).norm() / (xt - x).norm());
       x = next;
     }
