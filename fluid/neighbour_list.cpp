@@ -35,11 +35,21 @@ void NeighbourList<Dim>::rebuild(Particles<Dim>& p) {
 template <int Dim>
 void NeighbourList<Dim>::sort_by_cell(Particles<Dim>& p) {
   const std::size_t n = p.size();
-  const double cell = radius();
+  const double cell = cell_size();
   V lo = V::Constant(std::numeric_limits<double>::max()), hi = -lo;
-  for (std::size_t i = 0; i < n; ++i) {
-    lo = lo.cwiseMin(p.position[i]);
-    hi = hi.cwiseMax(p.position[i]);
+#pragma omp parallel
+  {
+    V l = lo, h = hi;
+#pragma omp for schedule(static) nowait
+    for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
+      l = l.cwiseMin(p.position[i]);
+      h = h.cwiseMax(p.position[i]);
+    }
+#pragma omp critical
+    {
+      lo = lo.cwiseMin(l);
+      hi = hi.cwiseMax(h);
+    }
   }
   if (!lo.allFinite() || !hi.allFinite())
     throw std::runtime_error("neighbour search: a particle position is not finite");
@@ -80,7 +90,8 @@ void NeighbourList<Dim>::sort_by_cell(Particles<Dim>& p) {
 template <int Dim>
 void NeighbourList<Dim>::search(const Particles<Dim>& p) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  const double cell = radius(), r2max = radius() * radius();
+  const double cell = cell_size(), r2max = radius() * radius();
+  using Cell = Eigen::Matrix<std::int64_t, Dim, 1>;
   for (;;) {
     neighbours_.resize(static_cast<std::size_t>(n) * capacity_);
     count_.resize(n);
@@ -89,33 +100,41 @@ void NeighbourList<Dim>::search(const Particles<Dim>& p) {
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       const V& xi = p.position[i];
       const bool wall_i = p.kind[i] == ParticleKind::wall;
-      Eigen::Matrix<std::int64_t, Dim, 1> ci;
+      Cell ci;
       for (int d = 0; d < Dim; ++d) ci[d] = static_cast<std::int64_t>((xi[d] - origin_[d]) / cell);
       std::size_t k = 0;
       std::uint32_t* out = neighbours_.data() + i * capacity_;
-      // Visit the 3^Dim cells around ci.
-      Eigen::Matrix<std::int64_t, Dim, 1> o = Eigen::Matrix<std::int64_t, Dim, 1>::Constant(-1);
-      for (;;) {
-        bool inside = true;
-        std::int64_t c = 0;
-        for (int d = Dim - 1; d >= 0; --d) {
-          const std::int64_t cd = ci[d] + o[d];
-          inside = inside && cd >= 0 && cd < cells_[d];
-          c = c * cells_[d] + cd;
-        }
-        if (inside) {
-          // [2c, 2c+1): the cell's non-wall particles; [2c+1, 2c+2): its walls, which no wall pairs with
-          const std::uint32_t end = cell_start_[2 * c + (wall_i ? 1 : 2)];
-          for (std::uint32_t j = cell_start_[2 * c]; j < end; ++j) {
-            if (static_cast<std::ptrdiff_t>(j) == i) continue;
-            if ((p.position[j] - xi).squaredNorm() < r2max) {
-              if (k < capacity_) out[k] = j;
-              ++k;
-            }
+      auto visit = [&](std::uint32_t begin, std::uint32_t end) {
+        for (std::uint32_t j = begin; j < end; ++j) {
+          if (static_cast<std::ptrdiff_t>(j) == i) continue;
+          if ((p.position[j] - xi).squaredNorm() < r2max) {
+            if (k < capacity_) out[k] = j;
+            ++k;
           }
         }
-        int d = 0;
-        while (d < Dim && ++o[d] > 1) o[d++] = -1;
+      };
+      // Cells of half the radius: the rows of 5 cells along x (consecutive in memory) at the 5^(Dim-1)
+      // offsets across it; 58 % of the volume the 27 cells of a full radius hold in 3D.
+      const std::int64_t x0 = std::max<std::int64_t>(ci[0] - reach, 0), x1 = std::min<std::int64_t>(ci[0] + reach, cells_[0] - 1);
+      Cell o = Cell::Constant(-reach);
+      for (;;) {
+        bool inside = true;
+        std::int64_t row = 0;  // the cell index of (0, ci[1] + o[1], ...)
+        for (int d = Dim - 1; d >= 1; --d) {
+          const std::int64_t cd = ci[d] + o[d];
+          inside = inside && cd >= 0 && cd < cells_[d];
+          row = row * cells_[d] + cd;
+        }
+        if (inside) {
+          row *= cells_[0];
+          if (!wall_i) {  // water and bodies pair with everything: the row's cells in one range
+            visit(cell_start_[2 * (row + x0)], cell_start_[2 * (row + x1) + 2]);
+          } else {  // [2c, 2c+1): a cell's non-wall particles; [2c+1, 2c+2): its walls, which no wall pairs with
+            for (std::int64_t c = row + x0; c <= row + x1; ++c) visit(cell_start_[2 * c], cell_start_[2 * c + 1]);
+          }
+        }
+        int d = 1;
+        while (d < Dim && ++o[d] > reach) o[d++] = -reach;
         if (d == Dim) break;
       }
       count_[i] = static_cast<std::uint32_t>(std::min(k, capacity_));

@@ -36,6 +36,9 @@ class NeighbourList {
   void sort_by_cell(Particles<Dim>& p);
   void search(const Particles<Dim>& p);
 
+  // cells of half the search radius: a neighbour is at most `reach` cells away along each axis
+  static constexpr std::int64_t reach = 2;
+  double cell_size() const { return radius() / reach; }
   double support_, skin_;
   std::size_t rebuilds_ = 0;
   // grid

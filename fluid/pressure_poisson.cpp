@@ -139,11 +139,17 @@ void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p) {
     while (parent_[r] != r) r = parent_[r] = parent_[parent_[r]];
     return r;
   };
+  // The pattern is symmetric: each coupling once, from its lower row.
   for (std::size_t r = 0; r < m; ++r) {
     const std::size_t o = r * A_.stride;
+    std::uint32_t a = find(static_cast<std::uint32_t>(r));
     for (std::uint32_t c = 0; c < A_.count[r]; ++c) {
-      const std::uint32_t a = find(static_cast<std::uint32_t>(r)), b = find(A_.column[o + c]);
-      if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+      if (A_.column[o + c] < r) continue;
+      const std::uint32_t b = find(A_.column[o + c]);
+      if (a != b) {
+        parent_[std::max(a, b)] = std::min(a, b);
+        a = std::min(a, b);
+      }
     }
   }
   // Per root: does the component touch a Dirichlet row, and which of its rows is highest.
