@@ -30,7 +30,7 @@ struct Output::Impl {
   H5::Group frames;
   H5::DataSet stats[stat_count];
   hsize_t stat_rows = 0;
-  H5::DataSet coupling, coupling_residual;
+  H5::DataSet coupling, coupling_residual, coupling_ppe;
   std::vector<H5::DataSet> probe_time, probe_value;
   hsize_t probe_rows = 0;
   std::vector<std::array<H5::DataSet, 8>> body_sets;  // time, position, orientation, ... per body
@@ -108,6 +108,7 @@ void Output::declare_coupling() {
   H5::Group stats = impl_->file.openGroup("/stats");
   impl_->coupling = growing_dataset(stats, "coupling_iterations", H5::PredType::NATIVE_INT);
   impl_->coupling_residual = growing_dataset(stats, "coupling_residual", H5::PredType::NATIVE_DOUBLE);
+  impl_->coupling_ppe = growing_dataset(stats, "coupling_ppe_iterations", H5::PredType::NATIVE_INT);
   coupling_ = true;
 }
 
@@ -253,6 +254,8 @@ void Output::flush() {
       std::vector<double> res(rows);
       for (hsize_t r = 0; r < rows; ++r) res[r] = pending_[r].coupling_residual;
       append(impl_->coupling_residual, res, start, H5::PredType::NATIVE_DOUBLE);
+      for (hsize_t r = 0; r < rows; ++r) v[r] = pending_[r].coupling_ppe_iterations;
+      append(impl_->coupling_ppe, v, start, H5::PredType::NATIVE_INT);
     }
     impl_->stat_rows = start + rows;
     pending_.clear();

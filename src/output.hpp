@@ -17,6 +17,7 @@ struct StepStatistics {
   double ppe_residual;
   int coupling_iterations;  // sub-iterations of the strong body coupling (0 without)
   double coupling_residual;  // its last residual (m/s^2)
+  int coupling_ppe_iterations;  // CG iterations of all the step's pressure solves (0 without)
 };
 
 struct RunAttributes {
@@ -41,7 +42,7 @@ class Output {
     std::size_t width = 1;
   };
   void declare_probes(const std::vector<ProbeAttributes>& probes);
-  // Adds /stats/coupling_iterations and coupling_residual (runs with strongly coupled bodies); call
+  // Adds /stats/coupling_iterations, coupling_residual and coupling_ppe_iterations (runs with strongly coupled bodies); call
   // before the first record.
   void declare_coupling();
   void record_probes(double time, const std::vector<double>& values);  // every probe's columns, in order

@@ -262,19 +262,23 @@ void Simulation<Dim>::assemble_isph_stages() {
     // hand-off is unstable once the added mass exceeds the body's mass).
     add("strong_coupling",
         "sub-iterations: PPE (seed 000 eq. (1)) assembled and solved with the bodies' trial accelerations, "
-        "fluid wrench, quasi-Newton update (IQN-ILS with the last steps' pairs), until the accelerations agree; " + solve_what,
+        "fluid wrench, quasi-Newton update (IQN-ILS with the last steps' pairs), until the accelerations agree; each solve "
+        "starts from the earlier ones' solutions extrapolated to its trial; " + solve_what,
         [this, &f] {
           bodies_->start_iterations();
+          coupling_ppe_iterations_ = 0;
           // in units of |g|; without gravity, of the standard gravity (a zero tolerance never converges)
           const double g = f.parameters().gravity.norm();
           const double tolerance = scene_.coupling_tolerance * (g > 0 ? g : 9.80665);
           for (int k = 0;; ++k) {
             // the matrix depends on the positions only: assembled once, then the body rows' sources
-            if (k == 0)
+            if (k == 0) {
               f.pressure_poisson_assembly(dt_);
-            else
+              warm_start_.start();
+            } else {
               f.pressure_poisson_update_bodies();
-            f.pressure_poisson_solve();
+            }
+            solve_coupled(f);
             f.pressure_reactions();  // the water's own pressure acceleration once, in the corrector
             bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body());
             const double residual = bodies_->relax(particles_);
@@ -293,7 +297,7 @@ void Simulation<Dim>::assemble_isph_stages() {
               // the update does not always converge within the limit: docs/methods.md.)
               const double best = bodies_->restore_best(particles_);
               f.pressure_poisson_update_bodies();
-              f.pressure_poisson_solve();
+              solve_coupled(f);
               f.pressure_reactions();
               bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body());
               coupling_residual_ = best;
@@ -324,6 +328,16 @@ void Simulation<Dim>::assemble_isph_stages() {
   add_damping_stage();
   if (bodies_) add_body_stages(f, "the water's force on the body particles, summed per body into force and torque");
   add_common_stages();
+}
+
+template <int Dim>
+void Simulation<Dim>::solve_coupled(Isph<Dim>& f) {
+  auto& ppe = f.pressure_poisson();
+  bodies_->stack_trial(coupling_trial_);
+  warm_start_.guess(coupling_trial_, ppe.solution(), ppe.rows());
+  f.pressure_poisson_solve();
+  warm_start_.record(ppe.solution(), ppe.rows());
+  coupling_ppe_iterations_ += f.last_solve().iterations;
 }
 
 template <int Dim>
@@ -418,7 +432,7 @@ void Simulation<Dim>::add_common_stages() {
     const int its = isph_ ? isph_->last_solve().iterations : 0;
     const double res = isph_ ? isph_->last_solve().relative_residual : 0.0;
     output_->record({time_, dt_, omp_get_wtime() - run_start_, kinetic_energy(), max_water_speed(particles_),
-                     water_volume(), its, res, coupling_iterations_, coupling_residual_});
+                     water_volume(), its, res, coupling_iterations_, coupling_residual_, coupling_ppe_iterations_});
     if (bodies_) record_bodies();
     const double every = scene_.output.every;
     if (time_ >= next_frame_ - 1e-9 * every || time_ >= scene_.time.end - 1e-12) {
