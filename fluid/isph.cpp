@@ -81,7 +81,7 @@ void Isph<Dim>::predictor(double dt) {
       });
     }
   }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     if (is_fluid(p_.kind[i])) p_.velocity[i] += dt * p_.acceleration[i];
 }
@@ -162,7 +162,7 @@ void Isph<Dim>::advance(double dt) {
   const double dx = dx_;
   // A passive solid's particles take the projected velocity too (their body then makes it rigid and moves
   // them: bodies/passive_solid.hpp); being fluid to the projection, they are not walls to the water here.
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!is_fluid(p_.kind[i])) continue;
     p_.velocity[i] += dt * pressure_acceleration_[i];

@@ -96,7 +96,7 @@ void NeighbourList<Dim>::search(const Particles<Dim>& p) {
     neighbours_.resize(static_cast<std::size_t>(n) * capacity_);
     count_.resize(n);
     std::size_t most = 0;
-#pragma omp parallel for schedule(static) reduction(max : most)
+#pragma omp parallel for schedule(dynamic, 256) reduction(max : most)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       const V& xi = p.position[i];
       const bool wall_i = p.kind[i] == ParticleKind::wall;

@@ -26,17 +26,23 @@ void ParticleShifting<Dim>::apply(Particles<Dim>& p, const NeighbourList<Dim>& n
     });
   }
   const double h = k.h(), w_dx = k.W(dx), cap = par_.max_shift * dx;
-#pragma omp parallel for schedule(static)
+  // One pass over the neighbours: the concentration gradient that sets the shift, and the velocity
+  // gradient (of the unshifted state) that carries the velocity to the shifted position, u += (grad u) dr.
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     shift_[i].setZero();
     if (p.kind[i] != ParticleKind::water) continue;
     const double speed = p.velocity[i].norm();
     if (speed == 0) continue;
     Vec<Dim> gradC = Vec<Dim>::Zero();
-    for_each_neighbour(p, nl, i, [&](std::uint32_t, const Vec<Dim>& xij, double r) {
+    Eigen::Matrix<double, Dim, Dim> grad_u = Eigen::Matrix<double, Dim, Dim>::Zero();
+    const Vec<Dim>& ui = p.velocity[i];
+    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
       // the (1 + 0.2 (W / W(dx))^4) factor of Lind et al. keeps pairs from closing up (tensile correction)
       const double w = k.W(r) / w_dx;
-      gradC += p.volume * (1.0 + 0.2 * w * w * w * w) * k.F(r) * xij;
+      const Vec<Dim> g = k.F(r) * xij;
+      gradC += p.volume * (1.0 + 0.2 * w * w * w * w) * g;
+      if (p.kind[j] == ParticleKind::water) grad_u += p.volume * (p.velocity[j] - ui) * g.transpose();
     });
     Vec<Dim> dr = -par_.A * h * speed * dt * gradC;
     if (near_surface_[i]) {
@@ -50,17 +56,7 @@ void ParticleShifting<Dim>::apply(Particles<Dim>& p, const NeighbourList<Dim>& n
     const double len = dr.norm();
     if (len > cap) dr *= cap / len;
     shift_[i] = dr;
-  }
-  // Velocity carried to the shifted position: u += (grad u) dr, grad u from the unshifted state.
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p.kind[i] != ParticleKind::water || shift_[i].squaredNorm() == 0) continue;
-    Eigen::Matrix<double, Dim, Dim> grad_u = Eigen::Matrix<double, Dim, Dim>::Zero();
-    const Vec<Dim>& ui = p.velocity[i];
-    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
-      if (p.kind[j] == ParticleKind::water) grad_u += p.volume * (p.velocity[j] - ui) * (k.F(r) * xij).transpose();
-    });
-    p.acceleration[i] = grad_u * shift_[i];  // scratch: the velocity increment
+    p.acceleration[i] = grad_u * dr;  // scratch: the velocity increment
   }
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {

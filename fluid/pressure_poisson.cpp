@@ -18,7 +18,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     row_of_[i] = is_fluid(p.kind[i]) && !p.free_surface[i] ? 0 : -1;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!is_fluid(p.kind[i])) continue;
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>&, double) {
@@ -41,7 +41,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
 
   const double inv_dt = 1.0 / dt, inv_dt2 = inv_dt * inv_dt;
   const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(rows);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t row = 0; row < m; ++row) {
     const std::uint32_t i = particle_of_[row];
     const bool water = is_fluid(p.kind[i]);  // a water row (or a passive solid's, alike)
@@ -174,7 +174,7 @@ void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p) {
   if (pinned_ == 0) return;
   // Replace the pinned rows and columns by the identity with P = 0: still symmetric positive definite.
   const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(m);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t r = 0; r < rows; ++r) {
     if (pin_[r]) {
       A_.count[r] = 0;

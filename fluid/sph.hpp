@@ -57,7 +57,7 @@ void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Ke
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   const double self = k.W(0.0);
   if (fluid_count) fluid_count->resize(p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!is_fluid(p.kind[i])) continue;
     double sum = self;
@@ -132,7 +132,7 @@ template <int Dim>
 void viscous_and_gravity(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
                          double nu, const Vec<Dim>& g, const std::vector<double>* nu_t = nullptr) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!is_fluid(p.kind[i])) continue;
     Vec<Dim> lap = Vec<Dim>::Zero();
@@ -189,7 +189,7 @@ void gradient_correction(const Particles<Dim>& p, const NeighbourList<Dim>& nl, 
   using M = Eigen::Matrix<double, Dim, Dim>;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   L.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     M m = M::Zero();
     if (is_fluid(p.kind[i]))

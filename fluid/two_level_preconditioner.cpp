@@ -33,6 +33,7 @@ struct TwoLevelPreconditioner::Impl {
   };
   std::vector<Scratch> scratch;
   std::vector<std::uint32_t> cursor, column_count;
+  std::vector<std::size_t> offset;  // where each thread's entries start in the coarse matrix
   Eigen::SparseMatrix<double> coarse;
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
   Eigen::VectorXd rc, ec, diagonal;
@@ -191,24 +192,41 @@ void TwoLevelPreconditioner::build_coarse(const SystemMatrix& A) {
     }
     s.entries.resize(kept);
   }
-  std::size_t nnz = 0;
-  for (const auto& s : im.scratch) nnz += s.entries.size();
+  // Each thread's entries, in thread order, are the columns in order: copied to their offsets in parallel.
+  const int threads = static_cast<int>(im.scratch.size());
+  im.offset.assign(threads + 1, 0);
+  for (int t = 0; t < threads; ++t) im.offset[t + 1] = im.offset[t] + im.scratch[t].entries.size();
   auto& C = im.coarse;
   C.resize(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(nc));
-  C.resizeNonZeros(static_cast<Eigen::Index>(nnz));
+  C.resizeNonZeros(static_cast<Eigen::Index>(im.offset[threads]));
   int* outer = C.outerIndexPtr();
   int* inner = C.innerIndexPtr();
   double* value = C.valuePtr();
   outer[0] = 0;
   for (std::size_t a = 0; a < nc; ++a) outer[a + 1] = outer[a] + static_cast<int>(im.column_count[a]);
-  std::size_t e = 0;
-  for (const auto& s : im.scratch)
-    for (const auto& [b, v] : s.entries) inner[e] = b, value[e] = v, ++e;
-  for (std::size_t a = 0; a < nc; ++a) {
+#pragma omp parallel for schedule(static, 1) if (columns > parallel_rows / 16)
+  for (int t = 0; t < threads; ++t) {
+    std::size_t e = im.offset[t];
+    for (const auto& [b, v] : im.scratch[t].entries) inner[e] = b, value[e] = v, ++e;
+  }
+#pragma omp parallel for schedule(static) if (columns > parallel_rows / 16)
+  for (std::ptrdiff_t a = 0; a < columns; ++a) {
     double lumped = 0;
     for (const auto& s : im.scratch)
       if (!s.lumped.empty()) lumped += s.lumped[a];
-    value[outer[a]] = im.diagonal[static_cast<Eigen::Index>(a)] + lumped;  // each column starts on its diagonal
+    value[outer[a]] = im.diagonal[a] + lumped;  // each column starts on its diagonal
+  }
+}
+
+void TwoLevelPreconditioner::restrict_to_aggregates(const std::vector<double>& r) {
+  // rc = P^T r: each aggregate sums its members, in parallel (the member lists are build_coarse's)
+  Eigen::VectorXd& rc = impl_->rc;
+  const std::ptrdiff_t nc = static_cast<std::ptrdiff_t>(coarse_);
+#pragma omp parallel for schedule(static) if (nc > parallel_rows / 16)
+  for (std::ptrdiff_t a = 0; a < nc; ++a) {
+    double s = 0;
+    for (std::uint32_t m = member_start_[a]; m < member_start_[a + 1]; ++m) s += r[member_[m]];
+    rc[a] = s;
   }
 }
 
@@ -225,10 +243,8 @@ void TwoLevelPreconditioner::apply(const SystemMatrix& A, const SymmetricProduct
     for (std::ptrdiff_t i = 0; i < n; ++i) t_[i] = r[i] - t_[i];
   };
   if (additive_) {  // z = S r + P A_c^-1 P^T r: no product with A
-    Eigen::VectorXd& rc = impl_->rc;
-    rc.setZero();
-    for (std::ptrdiff_t i = 0; i < n; ++i) rc[aggregate_[i]] += r[i];
-    impl_->ec = impl_->llt.solve(rc);
+    restrict_to_aggregates(r);
+    impl_->ec = impl_->llt.solve(impl_->rc);
     const Eigen::VectorXd& ec = impl_->ec;
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
     for (std::ptrdiff_t i = 0; i < n; ++i) z[i] = omega * r[i] / A.diagonal[i] + ec[aggregate_[i]];
@@ -237,10 +253,8 @@ void TwoLevelPreconditioner::apply(const SystemMatrix& A, const SymmetricProduct
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
   for (std::ptrdiff_t i = 0; i < n; ++i) z[i] = omega * r[i] / A.diagonal[i];
   residual();
-  Eigen::VectorXd& rc = impl_->rc;
-  rc.setZero();
-  for (std::ptrdiff_t i = 0; i < n; ++i) rc[aggregate_[i]] += t_[i];
-  impl_->ec = impl_->llt.solve(rc);
+  restrict_to_aggregates(t_);
+  impl_->ec = impl_->llt.solve(impl_->rc);
   const Eigen::VectorXd& ec = impl_->ec;
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
   for (std::ptrdiff_t i = 0; i < n; ++i) {

@@ -35,6 +35,7 @@ class TwoLevelPreconditioner {
   std::unique_ptr<Impl> impl_;
   void build_ap(const SystemMatrix& A);
   void build_coarse(const SystemMatrix& A);  // A_c = P^T A P, its weak couplings lumped
+  void restrict_to_aggregates(const std::vector<double>& r);  // rc = P^T r
   std::vector<std::int32_t> aggregate_;  // per row
   std::vector<std::uint32_t> member_start_, member_;  // the rows of each aggregate
   // A P, row by row (ELLPACK like A): the coarse correction's effect on the residual without a full product
