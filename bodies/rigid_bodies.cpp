@@ -513,17 +513,6 @@ double RigidBodies<Dim>::relax(Particles<Dim>& p) {
 }
 
 template <int Dim>
-void RigidBodies<Dim>::stack_trial(Eigen::VectorXd& out) const {
-  out.setZero(6 * static_cast<Eigen::Index>(bodies_.size()));
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    const auto& body = bodies_[b];
-    if (!body.strong) continue;
-    const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
-    out.segment<3>(6 * b) = body.acceleration, out.segment<3>(6 * b + 3) = body.angular_acceleration * gyration;
-  }
-}
-
-template <int Dim>
 double RigidBodies<Dim>::restore_best(Particles<Dim>& p) {
   trial_ = best_trial_;
   give_trial(p);

@@ -111,8 +111,6 @@ class RigidBodies {
   bool any_strong() const;
   void start_iterations();
   double relax(Particles<Dim>& p);
-  // The trial the next pressure solve sees, stacked as relax() stacks it
-  void stack_trial(Eigen::VectorXd& out) const;
   std::size_t worst() const { return worst_; }  // the body of the largest residual in the last relax()
   // The trial of the smallest residual of this step's sub-iterations given to the bodies again (for a
   // step that reached the limit: its wrench is then solved once more); returns that residual.

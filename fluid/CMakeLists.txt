@@ -3,7 +3,6 @@ add_library(flotsam_fluid STATIC
   pressure_poisson.cpp
   conjugate_gradient.cpp
   symmetric_product.cpp
-  linear_warm_start.cpp
   two_level_preconditioner.cpp
   cholmod_solver.cpp
   isph.cpp

@@ -58,7 +58,6 @@ class Isph {
 
   const SolveReport& last_solve() const { return last_solve_; }
   const PressurePoisson<Dim>& pressure_poisson() const { return ppe_; }
-  PressurePoisson<Dim>& pressure_poisson() { return ppe_; }
   const NeighbourList<Dim>& neighbours() const { return neighbours_; }
   const Kernel<Dim>& kernel() const { return kernel_; }
   const IsphParameters<Dim>& parameters() const { return par_; }

@@ -58,8 +58,6 @@ class PressurePoisson {
   const SystemMatrix& matrix() const { return A_; }
   std::size_t rows() const { return A_.rows; }
   std::size_t pinned() const { return pinned_; }  // components pinned in the last assembly
-  // The unknowns the next solve starts from (the last solution; the assembly's: the particles' pressure)
-  std::vector<double>& solution() { return x_; }
 
  private:
   void pin_floating_components(const Particles<Dim>& p);

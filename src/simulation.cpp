@@ -262,8 +262,7 @@ void Simulation<Dim>::assemble_isph_stages() {
     // hand-off is unstable once the added mass exceeds the body's mass).
     add("strong_coupling",
         "sub-iterations: PPE (seed 000 eq. (1)) assembled and solved with the bodies' trial accelerations, "
-        "fluid wrench, quasi-Newton update (IQN-ILS with the last steps' pairs), until the accelerations agree; each solve "
-        "starts from the earlier ones' solutions extrapolated to its trial; " + solve_what,
+        "fluid wrench, quasi-Newton update (IQN-ILS with the last steps' pairs), until the accelerations agree; " + solve_what,
         [this, &f] {
           bodies_->start_iterations();
           coupling_ppe_iterations_ = 0;
@@ -274,7 +273,6 @@ void Simulation<Dim>::assemble_isph_stages() {
             // the matrix depends on the positions only: assembled once, then the body rows' sources
             if (k == 0) {
               f.pressure_poisson_assembly(dt_);
-              warm_start_.start();
             } else {
               f.pressure_poisson_update_bodies();
             }
@@ -332,11 +330,7 @@ void Simulation<Dim>::assemble_isph_stages() {
 
 template <int Dim>
 void Simulation<Dim>::solve_coupled(Isph<Dim>& f) {
-  auto& ppe = f.pressure_poisson();
-  bodies_->stack_trial(coupling_trial_);
-  warm_start_.guess(coupling_trial_, ppe.solution(), ppe.rows());
   f.pressure_poisson_solve();
-  warm_start_.record(ppe.solution(), ppe.rows());
   coupling_ppe_iterations_ += f.last_solve().iterations;
 }
 

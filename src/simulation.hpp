@@ -8,7 +8,6 @@
 
 #include "damping_zone.hpp"
 #include "isph.hpp"
-#include "linear_warm_start.hpp"
 #include "rigid_bodies.hpp"
 #include "wcsph.hpp"
 #include "output.hpp"
@@ -81,7 +80,7 @@ class Simulation {
  private:
   void assemble_isph_stages();
   void assemble_wcsph_stages();
-  void solve_coupled(Isph<Dim>& f);  // a strong coupling's pressure solve, warm-started from its earlier ones
+  void solve_coupled(Isph<Dim>& f);  // a strong coupling's pressure solve, its CG iterations counted
   void add_damping_stage();  // the scene's wave-absorbing zones, if any
   void add_tank_stage(std::string name, double position_offset, double rate_offset);  // moving walls, if any
   void add_common_stages();  // health check, probes, statistics and output
@@ -121,8 +120,6 @@ class Simulation {
   int coupling_ppe_iterations_ = 0;  // CG iterations of all its pressure solves
   double coupling_residual_ = 0;  // and its last residual (m/s^2)
   CouplingShortfall shortfall_;
-  LinearWarmStart warm_start_;  // of the strong coupling's repeated solves
-  Eigen::VectorXd coupling_trial_;
 };
 
 // Calls f.template operator()<Dim>() with the scene's dimension.
