@@ -2,9 +2,11 @@
 """Render every frame of a flotsam run to a PNG sequence, and to an MP4 when ffmpeg is installed.
 
 2D runs: tools/render_frame.py's picture (water by speed or pressure, walls grey, bodies brown,
-obstacles dark grey). 3D runs: ParaView's Python (pvpython) on the run's XDMF when it is installed,
-otherwise a matplotlib perspective view of the particles (walls left out, water by speed or pressure,
-bodies brown, obstacles dark grey, the tank's outline).
+obstacles dark grey). 3D runs: ParaView's Python (pvpython) on the run's XDMF when it is installed
+(under xvfb-run when there is no X display: Debian's ParaView renders through X; water by speed or
+pressure, bodies and obstacles brown, walls left out), otherwise a matplotlib perspective view of the
+particles (walls left out, water by speed or pressure, bodies brown, obstacles dark grey, the tank's
+outline).
 
 usage: render_sequence.py RUN.h5 -o DIR [--color speed|pressure] [--every K] [--mp4 OUT.mp4] [--fps 20]
        [--max-points N] [--renderer auto|matplotlib|paraview]
@@ -71,11 +73,25 @@ xdmf, out_dir, every, color = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.ar
 reader = XDMFReader(FileNames=[xdmf])
 view = GetActiveViewOrCreate('RenderView')
 view.ViewSize = [1280, 720]
-display = Show(reader, view)
+view.UseColorPaletteForBackground = 0
+view.Background = [1, 1, 1]
+# the water coloured, the bodies and obstacles brown, the tank's walls left out (kind: 0 water, 2 body)
+water = Threshold(Input=reader, Scalars=['POINTS', 'kind'], LowerThreshold=0, UpperThreshold=0)
+bodies = Threshold(Input=reader, Scalars=['POINTS', 'kind'], LowerThreshold=2, UpperThreshold=2)
+display = Show(water, view)
 display.SetRepresentationType('Points')
 display.PointSize = 2
 ColorBy(display, ('POINTS', 'velocity' if color == 'speed' else 'pressure', 'Magnitude'))
 display.SetScalarBarVisibility(view, True)
+bar = GetScalarBar(GetColorTransferFunction('velocity' if color == 'speed' else 'pressure'), view)
+bar.TitleColor = bar.LabelColor = [0, 0, 0]  # on the white background
+bar.Title = 'speed (m/s)' if color == 'speed' else 'pressure (Pa)'
+bar.ComponentTitle = ''
+solid = Show(bodies, view)
+solid.SetRepresentationType('Points')
+solid.PointSize = 3
+ColorBy(solid, None)
+solid.AmbientColor = solid.DiffuseColor = [0.55, 0.35, 0.17]
 view.CameraPosition = [-1.0, -3.0, 2.0]
 view.CameraViewUp = [0, 0, 1]
 ResetCamera()
@@ -84,6 +100,8 @@ for k, t in enumerate(times):
     if k % every:
         continue
     view.ViewTime = t
+    water.UpdatePipeline(t)
+    display.RescaleTransferFunctionToDataRange(False, True)  # each frame's range, as the 2D pictures
     SaveScreenshot('%s/frame_%06d.png' % (out_dir, k), view, ImageResolution=[1280, 720])
 """
 
@@ -146,7 +164,15 @@ def main():
         xdmf = os.path.splitext(a.run)[0] + ".xdmf"
         with tempfile.NamedTemporaryFile("w", suffix=".py", delete=False) as script:
             script.write(PARAVIEW_SCRIPT)
-        subprocess.run([pvpython, script.name, xdmf, a.out, str(a.every), a.color], check=True)
+        command = [pvpython, script.name, xdmf, a.out, str(a.every), a.color]
+        if not os.environ.get("DISPLAY"):  # Debian's ParaView renders through X: a virtual one
+            xvfb = shutil.which("xvfb-run")
+            if not xvfb:
+                print("no X display and no xvfb-run (Debian: apt-get install xvfb): ParaView cannot render; "
+                      "use --renderer matplotlib", file=sys.stderr)
+                return 1
+            command = [xvfb, "-a"] + command
+        subprocess.run(command, check=True)
         os.unlink(script.name)
         print(f"ParaView: frames -> {a.out}")
     if a.mp4:
