@@ -81,7 +81,7 @@ void Isph<Dim>::predictor(double dt) {
       });
     }
   }
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     if (is_fluid(p_.kind[i])) p_.velocity[i] += dt * p_.acceleration[i];
 }
@@ -121,7 +121,7 @@ void Isph<Dim>::pressure_acceleration() {
   // Kept apart from the particles' acceleration, which still holds the predictor's (the wall rows of the
   // pressure system read u^n = u* - dt a from it when a strong coupling solves again).
   pressure_acceleration_.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     if (is_fluid(p_.kind[i]))  // applied in advance(); a solid's particle: over its body's density
       pressure_acceleration_[i] =

@@ -174,7 +174,7 @@ void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p) {
   if (pinned_ == 0) return;
   // Replace the pinned rows and columns by the identity with P = 0: still symmetric positive definite.
   const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(m);
-#pragma omp parallel for schedule(dynamic, 256)
+#pragma omp parallel for schedule(static)
   for (std::ptrdiff_t r = 0; r < rows; ++r) {
     if (pin_[r]) {
       A_.count[r] = 0;
@@ -195,7 +195,7 @@ void PressurePoisson<Dim>::set_free_surface_pressure(Particles<Dim>& p, const Ne
                                                      double dx) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   surface_pressure_.resize(n);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (is_fluid(p.kind[i]) && p.free_surface[i])  // the corrector's gradient
       surface_pressure_[i] = 0.5 * dx * pressure_gradient(p, nl, k, correction[i], i).norm();

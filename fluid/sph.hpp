@@ -163,10 +163,6 @@ inline double velocity_divergence(const Particles<Dim>& p, const NeighbourList<D
   return div;
 }
 
-// Kernel-gradient correction (Bonet & Lok 1999): L_i = M_i^{-1}, M_i = -sum_j V F x_ij x_ij^T, so that
-// L_i sum_j V (phi_j - phi_i) grad_i W_ij is exact for linear phi even where the support is cut (at the
-// free surface the uncorrected gradient is about half the true one and the surface sinks). Where M is
-// nearly singular (spray with few neighbours) the identity is kept.
 // Whether the symmetric m's smallest eigenvalue exceeds lambda: m - lambda I has a Cholesky factor
 // (Sylvester). A few flops, where the closed-form eigenvalues of a 3x3 take trigonometric functions; run
 // for every particle in every step.
@@ -176,6 +172,10 @@ bool smallest_eigenvalue_above(const Eigen::Matrix<double, Dim, Dim>& m, double 
   return Eigen::LLT<M>(M(m - lambda * M::Identity())).info() == Eigen::Success;
 }
 
+// Kernel-gradient correction (Bonet & Lok 1999): L_i = M_i^{-1}, M_i = -sum_j V F x_ij x_ij^T, so that
+// L_i sum_j V (phi_j - phi_i) grad_i W_ij is exact for linear phi even where the support is cut (at the
+// free surface the uncorrected gradient is about half the true one and the surface sinks). Where M is
+// nearly singular (spray with few neighbours) the identity is kept.
 template <int Dim>
 Eigen::Matrix<double, Dim, Dim> correction_of(const Eigen::Matrix<double, Dim, Dim>& m) {
   using M = Eigen::Matrix<double, Dim, Dim>;

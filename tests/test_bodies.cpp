@@ -218,9 +218,10 @@ bodies:
 // runs (pressure tolerances 0.8-1.2e-6, the solver before and after the coarse matrix was built by
 // aggregates, 1 thread): draft 0.0490-0.0520 m (-2 % to +3.9 %), range 1.2-5.6 mm, mean centre
 // 0.3165-0.3179 m, mean speed 0.009-0.046 m/s. A later build (half-radius neighbour cells, the
-// particles in another order) gave centre 0.3168-0.3205 m, its middle 1.9 mm high, draft 0.0486 m (-2.9 %),
-// speed 0.041 m/s: the middle's earlier bound of 1.5 mm was tighter than the draft's. Without zones and eddy viscosity the box heaves by 2 cm
-// at 0.06-0.1 m/s mean after 3 s in the 1 m tank (docs/validation.md).
+// particles in another order) gave centre 0.3168-0.3205 m, its middle 1.9 mm high, draft 0.0486 m
+// (-2.9 %), speed 0.041 m/s: the middle's earlier bound of 1.5 mm was tighter than the draft's. Without
+// zones and eddy viscosity the box heaves by 2 cm at 0.06-0.1 m/s mean after 3 s in the 1 m tank
+// (docs/validation.md).
 TEST_CASE("a floating box dropped from the surface comes to rest at its Archimedes draft", "[bodies][validation]") {
   Simulation<2> sim(load_scene_text(cases::drop_scene("bullet"), "drop.yaml"));
   const auto [lowest, highest, speed, draft] = cases::run_drop(sim);
