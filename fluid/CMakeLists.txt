@@ -4,6 +4,7 @@ add_library(flotsam_fluid STATIC
   conjugate_gradient.cpp
   symmetric_product.cpp
   two_level_preconditioner.cpp
+  coarse_cholesky.cpp
   cholmod_solver.cpp
   isph.cpp
   wcsph.cpp

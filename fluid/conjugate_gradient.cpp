@@ -42,6 +42,7 @@ SolveReport ConjugateGradient::solve(const SystemMatrix& A, const std::vector<do
     coarse_version_ = A.version;
   }
   const bool two_level = two_level_ && coarse_ok_;  // Jacobi if the coarse matrix fails
+  rep.coarse_failed = two_level_ && !coarse_ok_;
   auto precondition = [&] {
     if (two_level) {
       coarse_.apply(A, product_, r_, z_);

@@ -99,6 +99,8 @@ void Isph<Dim>::pressure_poisson_update_bodies() {
 template <int Dim>
 void Isph<Dim>::pressure_poisson_solve() {
   last_solve_ = ppe_.solve(*solver_, p_);
+  ++solves_;
+  coarse_fallbacks_ += last_solve_.coarse_failed;
   if (!last_solve_.converged)
     throw std::runtime_error(fmt::format(
         "pressure Poisson solve did not converge: relative residual {:.3e} after {} iterations "

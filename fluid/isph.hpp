@@ -57,6 +57,8 @@ class Isph {
   void advance(double dt);        // u += dt a, free-surface impermeability, x += dt u
 
   const SolveReport& last_solve() const { return last_solve_; }
+  std::size_t solves() const { return solves_; }
+  std::size_t coarse_fallbacks() const { return coarse_fallbacks_; }  // solves that ran with Jacobi instead
   const PressurePoisson<Dim>& pressure_poisson() const { return ppe_; }
   const NeighbourList<Dim>& neighbours() const { return neighbours_; }
   const Kernel<Dim>& kernel() const { return kernel_; }
@@ -79,6 +81,7 @@ class Isph {
   PressurePoisson<Dim> ppe_;
   std::unique_ptr<PressureSolver> solver_;
   SolveReport last_solve_;
+  std::size_t solves_ = 0, coarse_fallbacks_ = 0;
   ParticleShifting<Dim> shifting_;
   std::vector<Eigen::Matrix<double, Dim, Dim>> correction_;  // of the pressure gradient, per particle
   std::vector<Vec<Dim>> reaction_, viscous_reaction_, pressure_acceleration_;

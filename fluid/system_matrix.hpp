@@ -54,6 +54,7 @@ struct SolveReport {
   int iterations = 0;
   double relative_residual = 0;  // |b - A x| / |b|, computed from the true residual
   bool converged = false;
+  bool coarse_failed = false;  // the two-level preconditioner's coarse matrix was not positive definite: Jacobi
 };
 
 // A solver of A x = b for the symmetric positive definite pressure system; x holds the initial guess.

@@ -6,8 +6,7 @@
 
 #include <omp.h>
 
-#include <Eigen/CholmodSupport>
-#include <Eigen/Sparse>
+#include "coarse_cholesky.hpp"
 
 namespace flotsam {
 
@@ -34,9 +33,10 @@ struct TwoLevelPreconditioner::Impl {
   std::vector<Scratch> scratch;
   std::vector<std::uint32_t> cursor, column_count;
   std::vector<std::size_t> offset;  // where each thread's entries start in the coarse matrix
-  Eigen::SparseMatrix<double> coarse;
-  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> llt;
-  Eigen::VectorXd rc, ec, diagonal;
+  std::vector<int> column_start, row;  // A_c's lower triangle, compressed columns
+  std::vector<double> value;
+  CoarseCholesky cholesky;
+  std::vector<double> rc, ec, diagonal;
 };
 
 TwoLevelPreconditioner::TwoLevelPreconditioner(bool additive) : impl_(std::make_unique<Impl>()), additive_(additive) {}
@@ -79,11 +79,12 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
   if (!additive_) build_ap(A);  // the multiplicative cycle's second residual
   build_coarse(A);
   if (coarse_ == 0) return true;
-  auto& C = impl_->coarse;
-  impl_->llt.compute(C);
+  auto& im = *impl_;
+  const bool ok = im.cholesky.factorise(static_cast<int>(coarse_), im.column_start, im.row, im.value);
   t_.resize(n);
-  impl_->rc.resize(static_cast<Eigen::Index>(coarse_));
-  return impl_->llt.info() == Eigen::Success;
+  im.rc.resize(coarse_);
+  im.ec.resize(coarse_);
+  return ok;
 }
 
 void TwoLevelPreconditioner::build_ap(const SystemMatrix& A) {
@@ -134,7 +135,7 @@ void TwoLevelPreconditioner::build_coarse(const SystemMatrix& A) {
     for (std::size_t i = 0; i < n; ++i) member_[next[aggregate_[i]]++] = static_cast<std::uint32_t>(i);
   }
   const std::ptrdiff_t columns = static_cast<std::ptrdiff_t>(nc);
-  im.diagonal.resize(static_cast<Eigen::Index>(nc));
+  im.diagonal.resize(nc);
   im.scratch.resize(omp_get_max_threads());
   for (auto& s : im.scratch) s.entries.clear(), s.lumped.clear();  // a thread that does not run adds nothing
   im.column_count.resize(nc);
@@ -196,12 +197,12 @@ void TwoLevelPreconditioner::build_coarse(const SystemMatrix& A) {
   const int threads = static_cast<int>(im.scratch.size());
   im.offset.assign(threads + 1, 0);
   for (int t = 0; t < threads; ++t) im.offset[t + 1] = im.offset[t] + im.scratch[t].entries.size();
-  auto& C = im.coarse;
-  C.resize(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(nc));
-  C.resizeNonZeros(static_cast<Eigen::Index>(im.offset[threads]));
-  int* outer = C.outerIndexPtr();
-  int* inner = C.innerIndexPtr();
-  double* value = C.valuePtr();
+  im.column_start.resize(nc + 1);
+  im.row.resize(im.offset[threads]);
+  im.value.resize(im.offset[threads]);
+  int* outer = im.column_start.data();
+  int* inner = im.row.data();
+  double* value = im.value.data();
   outer[0] = 0;
   for (std::size_t a = 0; a < nc; ++a) outer[a + 1] = outer[a] + static_cast<int>(im.column_count[a]);
 #pragma omp parallel for schedule(static, 1) if (columns > parallel_rows / 16)
@@ -220,7 +221,7 @@ void TwoLevelPreconditioner::build_coarse(const SystemMatrix& A) {
 
 void TwoLevelPreconditioner::restrict_to_aggregates(const std::vector<double>& r) {
   // rc = P^T r: each aggregate sums its members, in parallel (the member lists are build_coarse's)
-  Eigen::VectorXd& rc = impl_->rc;
+  std::vector<double>& rc = impl_->rc;
   const std::ptrdiff_t nc = static_cast<std::ptrdiff_t>(coarse_);
 #pragma omp parallel for schedule(static) if (nc > parallel_rows / 16)
   for (std::ptrdiff_t a = 0; a < nc; ++a) {
@@ -244,8 +245,8 @@ void TwoLevelPreconditioner::apply(const SystemMatrix& A, const SymmetricProduct
   };
   if (additive_) {  // z = S r + P A_c^-1 P^T r: no product with A
     restrict_to_aggregates(r);
-    impl_->ec = impl_->llt.solve(impl_->rc);
-    const Eigen::VectorXd& ec = impl_->ec;
+    impl_->cholesky.solve(impl_->rc, impl_->ec);
+    const std::vector<double>& ec = impl_->ec;
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
     for (std::ptrdiff_t i = 0; i < n; ++i) z[i] = omega * r[i] / A.diagonal[i] + ec[aggregate_[i]];
     return;
@@ -254,8 +255,8 @@ void TwoLevelPreconditioner::apply(const SystemMatrix& A, const SymmetricProduct
   for (std::ptrdiff_t i = 0; i < n; ++i) z[i] = omega * r[i] / A.diagonal[i];
   residual();
   restrict_to_aggregates(t_);
-  impl_->ec = impl_->llt.solve(impl_->rc);
-  const Eigen::VectorXd& ec = impl_->ec;
+  impl_->cholesky.solve(impl_->rc, impl_->ec);
+  const std::vector<double>& ec = impl_->ec;
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     z[i] += ec[aggregate_[i]];

@@ -4,7 +4,7 @@
 // size in spacings; the aggregates (each a particle and its strongly coupled neighbours, built from the
 // matrix graph, about 18 particles in 3D) carry the smooth part, and their small system
 // A_c = P^T A P (P piecewise constant; its weakest couplings lumped onto the diagonal) is factorised
-// with CHOLMOD once per matrix.
+// once per matrix (coarse_cholesky.hpp: CHOLMOD's factor, our single-precision solve).
 // One application is a symmetric V-cycle: z = S r; z += P A_c^-1 P^T (r - A z); z += S (r - A z),
 // S = omega D^-1, so the preconditioner is symmetric positive definite and CG applies. The second
 // residual is the first less (A P) e_c, with A P kept from the set-up: one product with A per cycle.

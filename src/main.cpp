@@ -87,6 +87,10 @@ int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
     fmt::print("strong coupling: {} of {} steps reached coupling_iterations ({}) above the tolerance and went on with "
                "their best iterate; the largest residual {:.3g} m/s^2, body '{}' at t = {:.6g} s (/stats/coupling_residual)\n",
                c.steps, sim.steps(), sim.scene().coupling_iterations, c.worst, c.body, c.at);
+  if (const auto* f = sim.isph(); f && f->coarse_fallbacks() > 0)
+    fmt::print("pressure solves: the two-level preconditioner's coarse matrix was not positive definite in {} of {} "
+               "solves; they ran with the Jacobi preconditioner and converged\n",
+               f->coarse_fallbacks(), f->solves());
   double staged = 0;
   for (const auto& s : sim.stages()) staged += s.seconds;
   for (const auto& s : sim.stages())

@@ -1,0 +1,110 @@
+#include "coarse_cholesky.hpp"
+
+#include <cholmod.h>
+
+namespace flotsam {
+
+struct CoarseCholesky::Impl {
+  cholmod_common common;
+  cholmod_factor* factor = nullptr;
+  Impl() {
+    cholmod_start(&common);
+    common.print = 0;              // a failed factorisation is reported by factorise(), not on the terminal
+    common.error_handler = nullptr;
+    common.supernodal = CHOLMOD_SUPERNODAL;
+  }
+  ~Impl() {
+    if (factor) cholmod_free_factor(&factor, &common);
+    cholmod_finish(&common);
+  }
+};
+
+CoarseCholesky::CoarseCholesky() : impl_(std::make_unique<Impl>()) {}
+CoarseCholesky::~CoarseCholesky() = default;
+
+bool CoarseCholesky::factorise(int n, const std::vector<int>& column_start, const std::vector<int>& row,
+                               const std::vector<double>& value) {
+  auto& im = *impl_;
+  n_ = n;
+  if (im.factor) cholmod_free_factor(&im.factor, &im.common);
+  if (n == 0) return true;
+  cholmod_sparse A{};  // a view of the caller's arrays
+  A.nrow = A.ncol = static_cast<std::size_t>(n);
+  A.nzmax = static_cast<std::size_t>(column_start[n]);
+  A.p = const_cast<int*>(column_start.data());
+  A.i = const_cast<int*>(row.data());
+  A.x = const_cast<double*>(value.data());
+  A.stype = -1;  // the lower triangle
+  A.itype = CHOLMOD_INT;
+  A.xtype = CHOLMOD_REAL;
+  A.dtype = CHOLMOD_DOUBLE;
+  A.sorted = 1;
+  A.packed = 1;
+  im.factor = cholmod_analyze(&A, &im.common);
+  if (!im.factor) return false;
+  cholmod_factorize(&A, im.factor, &im.common);
+  const cholmod_factor& L = *im.factor;
+  if (im.common.status != CHOLMOD_OK || L.minor < L.n || !L.is_super) return false;
+
+  // The supernodes in our own arrays: their first columns, row patterns and values (in float)
+  const int ns = static_cast<int>(L.nsuper);
+  const int* super = static_cast<const int*>(L.super);
+  const int* pi = static_cast<const int*>(L.pi);
+  const int* px = static_cast<const int*>(L.px);
+  const int* s = static_cast<const int*>(L.s);
+  const double* x = static_cast<const double*>(L.x);
+  first_column_.assign(super, super + ns + 1);
+  row_start_.assign(pi, pi + ns + 1);
+  value_start_.assign(px, px + ns + 1);
+  row_.assign(s, s + pi[ns]);
+  value_.resize(static_cast<std::size_t>(px[ns]));
+  for (std::size_t k = 0; k < value_.size(); ++k) value_[k] = static_cast<float>(x[k]);
+  const int* perm = static_cast<const int*>(L.Perm);
+  permutation_.assign(perm, perm + n);
+  inverse_diagonal_.resize(n);
+  for (int sn = 0; sn < ns; ++sn) {
+    const int k1 = super[sn], columns = super[sn + 1] - k1, rows = pi[sn + 1] - pi[sn];
+    for (int j = 0; j < columns; ++j)
+      inverse_diagonal_[k1 + j] = 1.0 / static_cast<double>(value_[px[sn] + j * rows + j]);
+  }
+  y_.resize(n);
+  return true;
+}
+
+void CoarseCholesky::solve(const std::vector<double>& b, std::vector<double>& x) const {
+  const int ns = static_cast<int>(first_column_.size()) - 1;
+  if (n_ == 0 || ns <= 0) return;
+  double* y = y_.data();
+  for (int k = 0; k < n_; ++k) y[k] = b[permutation_[k]];
+  // L y = P b, supernode by supernode: each column's value, then its update of the rows below
+  for (int sn = 0; sn < ns; ++sn) {
+    const int k1 = first_column_[sn], columns = first_column_[sn + 1] - k1;
+    const int rows = row_start_[sn + 1] - row_start_[sn];
+    const int* r = row_.data() + row_start_[sn];
+    const float* X = value_.data() + value_start_[sn];
+    for (int j = 0; j < columns; ++j) {
+      const float* c = X + static_cast<std::ptrdiff_t>(j) * rows;
+      const double yj = y[k1 + j] * inverse_diagonal_[k1 + j];
+      y[k1 + j] = yj;
+      for (int i = j + 1; i < columns; ++i) y[k1 + i] -= c[i] * yj;
+      for (int i = columns; i < rows; ++i) y[r[i]] -= c[i] * yj;
+    }
+  }
+  // L^T y' = y, in reverse
+  for (int sn = ns - 1; sn >= 0; --sn) {
+    const int k1 = first_column_[sn], columns = first_column_[sn + 1] - k1;
+    const int rows = row_start_[sn + 1] - row_start_[sn];
+    const int* r = row_.data() + row_start_[sn];
+    const float* X = value_.data() + value_start_[sn];
+    for (int j = columns - 1; j >= 0; --j) {
+      const float* c = X + static_cast<std::ptrdiff_t>(j) * rows;
+      double sum = y[k1 + j];
+      for (int i = j + 1; i < columns; ++i) sum -= c[i] * y[k1 + i];
+      for (int i = columns; i < rows; ++i) sum -= c[i] * y[r[i]];
+      y[k1 + j] = sum * inverse_diagonal_[k1 + j];
+    }
+  }
+  for (int k = 0; k < n_; ++k) x[permutation_[k]] = y[k];
+}
+
+}  // namespace flotsam

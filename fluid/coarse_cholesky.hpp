@@ -1,0 +1,41 @@
+// Sparse Cholesky factor of the two-level preconditioner's coarse matrix, A_c = P^T L L^T P with P
+// CHOLMOD's fill-reducing permutation: CHOLMOD orders and factorises (supernodal), the solves are our
+// own. The factor is applied in every CG iteration on one thread, so its supernodes are kept in single
+// precision (half the memory to stream; L_f L_f^T is still symmetric positive definite) and solved by
+// a plain loop over them: CHOLMOD's solve, a BLAS call per small supernode, took 1.8 ms of the 3D
+// flood's coarse system (9 400 unknowns, 0.53 million entries in L) against 0.9 ms here
+// (docs/performance.md).
+#pragma once
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace flotsam {
+
+class CoarseCholesky {
+ public:
+  CoarseCholesky();
+  ~CoarseCholesky();
+  CoarseCholesky(const CoarseCholesky&) = delete;
+  CoarseCholesky& operator=(const CoarseCholesky&) = delete;
+
+  // The lower triangle of the n x n matrix in compressed columns (rows sorted, each column starting on
+  // its diagonal). False if the matrix is not positive definite (CHOLMOD prints nothing).
+  bool factorise(int n, const std::vector<int>& column_start, const std::vector<int>& row,
+                 const std::vector<double>& value);
+  // x = A_c^-1 b (x may alias b)
+  void solve(const std::vector<double>& b, std::vector<double>& x) const;
+  std::size_t factor_entries() const { return value_.size(); }
+
+ private:
+  struct Impl;  // CHOLMOD's workspace and factor
+  std::unique_ptr<Impl> impl_;
+  int n_ = 0;
+  std::vector<int> first_column_, row_start_, value_start_, row_;  // per supernode; rows of all
+  std::vector<int> permutation_;
+  std::vector<float> value_;    // each supernode's columns, column-major, below and on the diagonal
+  std::vector<double> inverse_diagonal_;
+  mutable std::vector<double> y_;
+};
+
+}  // namespace flotsam
