@@ -56,15 +56,16 @@ SolveReport ConjugateGradient::solve(const SystemMatrix& A, const std::vector<do
   double rz = dot(r_, z_, n);
   int it = 0;
   while (res > tolerance_ && it < max_iterations_) {
-    product_.multiply(p_, q_);
-    const double alpha = rz / dot(p_, q_, n);
-#pragma omp parallel for schedule(static) if (m > parallel_rows)
+    const double alpha = rz / product_.multiply(p_, q_);
+    double rr = 0;
+#pragma omp parallel for schedule(static) reduction(+ : rr) if (m > parallel_rows)
     for (std::ptrdiff_t i = 0; i < m; ++i) {
       x[i] += alpha * p_[i];
       r_[i] -= alpha * q_[i];
+      rr += r_[i] * r_[i];
     }
     ++it;
-    res = std::sqrt(dot(r_, r_, n)) / bnorm;
+    res = std::sqrt(rr) / bnorm;
     if (res <= tolerance_) {
       res = true_residual();  // confirm; if round-off drifted, carry on from the true residual
       if (res <= tolerance_) break;

@@ -41,9 +41,8 @@ void Isph<Dim>::particle_shifting(double last_dt) {
 
 template <int Dim>
 void Isph<Dim>::density_and_free_surface() {
-  summation_density(p_, neighbours_, kernel_, &fluid_count_);
+  summation_density(p_, neighbours_, kernel_, &fluid_count_, &correction_);  // and the gradient correction
   mark_free_surface(p_, par_.rho0, par_.beta, &fluid_count_, trapped_);
-  gradient_correction(p_, neighbours_, kernel_, correction_);
   ppe_.set_free_surface_pressure(p_, neighbours_, kernel_, correction_, dx_);
 }
 
@@ -70,7 +69,8 @@ void Isph<Dim>::predictor(double dt) {
     viscous_reaction_.resize(n);
     reaction_body_.resize(n);
     const double m = p_.mass;
-#pragma omp parallel for schedule(static)
+    // dynamic: the bodies' particles, the only ones with work here, sit together in the cell order
+#pragma omp parallel for schedule(dynamic, 256)
     for (std::ptrdiff_t j = 0; j < n; ++j) {
       viscous_reaction_[j] = Vec<Dim>::Zero();
       if (p_.kind[j] != ParticleKind::body) continue;
@@ -141,7 +141,7 @@ void Isph<Dim>::pressure_reactions() {
     // force meaning (it gave a tenth of the buoyancy of a submerged circle), so this pair of forces is not
     // exactly opposite: docs/methods.md.
     const double m = p_.mass, c = p_.volume / par_.rho0;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 256)  // as the viscous reaction's
     for (std::ptrdiff_t j = 0; j < n; ++j) {
       reaction_[j] = viscous_reaction_[j];
       reaction_body_[j] = p_.kind[j] == ParticleKind::body ? p_.body[j] : -1;  // not a passive solid's

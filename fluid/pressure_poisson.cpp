@@ -133,37 +133,53 @@ void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p) {
   // particle is singular (pressure defined up to a constant): pin its highest particle to P = 0.
   constexpr int up = vertical_axis<Dim>;
   const std::size_t m = A_.rows;
+  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(m);
   parent_.resize(m);
-  for (std::size_t r = 0; r < m; ++r) parent_[r] = static_cast<std::uint32_t>(r);
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t r = 0; r < rows; ++r) parent_[r] = static_cast<std::uint32_t>(r);
+  // Lock-free: a root is linked under a smaller index by compare-and-swap, and paths are halved on the
+  // way up, so a parent never has a larger index than its child and no cycle can form; the components,
+  // and so the pinned rows, do not depend on the order the threads take the couplings in.
+  using Ref = std::atomic_ref<std::uint32_t>;
   auto find = [&](std::uint32_t r) {
-    while (parent_[r] != r) r = parent_[r] = parent_[parent_[r]];
-    return r;
+    for (;;) {
+      std::uint32_t q = Ref(parent_[r]).load(std::memory_order_relaxed);
+      if (q == r) return r;
+      const std::uint32_t g = Ref(parent_[q]).load(std::memory_order_relaxed);
+      if (g != q) Ref(parent_[r]).compare_exchange_weak(q, g, std::memory_order_relaxed);
+      r = g;
+    }
   };
   // The pattern is symmetric: each coupling once, from its lower row.
-  for (std::size_t r = 0; r < m; ++r) {
-    const std::size_t o = r * A_.stride;
-    std::uint32_t a = find(static_cast<std::uint32_t>(r));
+#pragma omp parallel for schedule(dynamic, 1024)
+  for (std::ptrdiff_t r = 0; r < rows; ++r) {
+    const std::size_t o = static_cast<std::size_t>(r) * A_.stride;
     for (std::uint32_t c = 0; c < A_.count[r]; ++c) {
-      if (A_.column[o + c] < r) continue;
-      const std::uint32_t b = find(A_.column[o + c]);
-      if (a != b) {
-        parent_[std::max(a, b)] = std::min(a, b);
-        a = std::min(a, b);
+      if (A_.column[o + c] < static_cast<std::uint32_t>(r)) continue;
+      std::uint32_t a = static_cast<std::uint32_t>(r), b = A_.column[o + c];
+      for (;;) {
+        a = find(a), b = find(b);
+        if (a == b) break;
+        if (a > b) std::swap(a, b);
+        std::uint32_t root = b;
+        if (Ref(parent_[b]).compare_exchange_strong(root, a, std::memory_order_relaxed)) break;
       }
     }
   }
-  // Per root: does the component touch a Dirichlet row, and which of its rows is highest.
-  component_state_.assign(m, -1);  // -2: anchored; otherwise the highest row so far
-  for (std::size_t r = 0; r < m; ++r) {
-    const std::uint32_t root = find(static_cast<std::uint32_t>(r));
-    std::int64_t& s = component_state_[root];
-    if (s == -2) continue;
-    if (touches_dirichlet_[r]) {
-      s = -2;
-      continue;
+  // Which components touch a Dirichlet row (most rows are in one that does); the others' highest rows.
+  component_state_.assign(m, -1);  // per root: -2 anchored; otherwise the highest row so far
+#pragma omp parallel for schedule(static)
+  for (std::ptrdiff_t r = 0; r < rows; ++r)
+    if (touches_dirichlet_[r]) std::atomic_ref<std::int64_t>(component_state_[find(static_cast<std::uint32_t>(r))]).store(-2, std::memory_order_relaxed);
+  std::size_t floating = 0;
+#pragma omp parallel for schedule(static) reduction(+ : floating)
+  for (std::ptrdiff_t r = 0; r < rows; ++r) floating += component_state_[find(static_cast<std::uint32_t>(r))] != -2;
+  if (floating > 0)
+    for (std::size_t r = 0; r < m; ++r) {
+      std::int64_t& s = component_state_[find(static_cast<std::uint32_t>(r))];
+      if (s == -2) continue;
+      if (s < 0 || p.position[particle_of_[r]][up] > p.position[particle_of_[s]][up]) s = static_cast<std::int64_t>(r);
     }
-    if (s < 0 || p.position[particle_of_[r]][up] > p.position[particle_of_[s]][up]) s = static_cast<std::int64_t>(r);
-  }
   pin_.assign(m, 0);
   pinned_ = 0;
   for (std::size_t r = 0; r < m; ++r)
@@ -173,7 +189,6 @@ void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p) {
     }
   if (pinned_ == 0) return;
   // Replace the pinned rows and columns by the identity with P = 0: still symmetric positive definite.
-  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(m);
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t r = 0; r < rows; ++r) {
     if (pin_[r]) {

@@ -44,29 +44,58 @@ inline double density_weight(const Particles<Dim>& p, std::size_t i, std::size_t
   return 2.0 * rho0 / (p.material_density[i] + p.material_density[j]);
 }
 
+// Whether the symmetric m's smallest eigenvalue exceeds lambda: m - lambda I has a Cholesky factor
+// (Sylvester). A few flops, where the closed-form eigenvalues of a 3x3 take trigonometric functions; run
+// for every particle in every step.
+template <int Dim>
+bool smallest_eigenvalue_above(const Eigen::Matrix<double, Dim, Dim>& m, double lambda) {
+  using M = Eigen::Matrix<double, Dim, Dim>;
+  return Eigen::LLT<M>(M(m - lambda * M::Identity())).info() == Eigen::Success;
+}
+
+// Kernel-gradient correction (Bonet & Lok 1999): L_i = M_i^{-1}, M_i = -sum_j V F x_ij x_ij^T, so that
+// L_i sum_j V (phi_j - phi_i) grad_i W_ij is exact for linear phi even where the support is cut (at the
+// free surface the uncorrected gradient is about half the true one and the surface sinks). Where M is
+// nearly singular (spray with few neighbours) the identity is kept.
+template <int Dim>
+Eigen::Matrix<double, Dim, Dim> correction_of(const Eigen::Matrix<double, Dim, Dim>& m) {
+  using M = Eigen::Matrix<double, Dim, Dim>;
+  // Full support gives M = I (half of it at a flat surface); below a quarter in any direction, do not amplify.
+  return smallest_eigenvalue_above<Dim>(m, 0.25) ? M(m.inverse()) : M(M::Identity());
+}
+
 // Kernel summation density of the water (and of passive solids' particles, which the projection treats
 // as fluid) over all its neighbours (water, walls, bodies), in units of the water's particle mass: a
 // number density. Walls keep the reference density they were given: nothing reads theirs, and they are
 // most of the particles of a tank.
 // With fluid_count, also how many fluid particles (itself included) each one has within the support
 // when it lies between two solids (particles of two bodies, or of a body and the tank's walls); the
-// largest count otherwise.
+// largest count otherwise. With correction, also the kernel-gradient correction of every particle
+// (gradient_correction below, the identity for solids) from the same pass over the neighbours.
 template <int Dim>
 void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
-                       std::vector<std::uint16_t>* fluid_count = nullptr) {
+                       std::vector<std::uint16_t>* fluid_count = nullptr,
+                       std::vector<Eigen::Matrix<double, Dim, Dim>>* correction = nullptr) {
+  using M = Eigen::Matrix<double, Dim, Dim>;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   const double self = k.W(0.0);
   if (fluid_count) fluid_count->resize(p.size());
+  if (correction) correction->resize(p.size());
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (!is_fluid(p.kind[i])) continue;
+    if (!is_fluid(p.kind[i])) {
+      if (correction) (*correction)[i] = M::Identity();
+      continue;
+    }
+    M m = M::Zero();
     double sum = self;
     unsigned fluid = 1;
     constexpr std::int64_t none = -2;  // solids: a body's index, or -1 for the tank's walls
     std::int64_t solid = none;
     bool between = false;
-    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>&, double r) {
+    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
       sum += k.W(r);
+      if (correction) m -= p.volume * k.F(r) * xij * xij.transpose();
       if (is_fluid(p.kind[j])) {
         ++fluid;
         return;
@@ -76,6 +105,7 @@ void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Ke
       else between = between || id != solid;
     });
     p.density[i] = p.mass * sum;
+    if (correction) (*correction)[i] = correction_of<Dim>(m);
     if (fluid_count) (*fluid_count)[i] = between ? static_cast<std::uint16_t>(std::min(fluid, 65535u)) : 65535;
   }
 }
@@ -161,26 +191,6 @@ inline double velocity_divergence(const Particles<Dim>& p, const NeighbourList<D
     if (p.kind[j] == over) div += divergence_term(p, k, i, j, xij, r);
   });
   return div;
-}
-
-// Whether the symmetric m's smallest eigenvalue exceeds lambda: m - lambda I has a Cholesky factor
-// (Sylvester). A few flops, where the closed-form eigenvalues of a 3x3 take trigonometric functions; run
-// for every particle in every step.
-template <int Dim>
-bool smallest_eigenvalue_above(const Eigen::Matrix<double, Dim, Dim>& m, double lambda) {
-  using M = Eigen::Matrix<double, Dim, Dim>;
-  return Eigen::LLT<M>(M(m - lambda * M::Identity())).info() == Eigen::Success;
-}
-
-// Kernel-gradient correction (Bonet & Lok 1999): L_i = M_i^{-1}, M_i = -sum_j V F x_ij x_ij^T, so that
-// L_i sum_j V (phi_j - phi_i) grad_i W_ij is exact for linear phi even where the support is cut (at the
-// free surface the uncorrected gradient is about half the true one and the surface sinks). Where M is
-// nearly singular (spray with few neighbours) the identity is kept.
-template <int Dim>
-Eigen::Matrix<double, Dim, Dim> correction_of(const Eigen::Matrix<double, Dim, Dim>& m) {
-  using M = Eigen::Matrix<double, Dim, Dim>;
-  // Full support gives M = I (half of it at a flat surface); below a quarter in any direction, do not amplify.
-  return smallest_eigenvalue_above<Dim>(m, 0.25) ? M(m.inverse()) : M(M::Identity());
 }
 
 template <int Dim>

@@ -57,9 +57,10 @@ void SymmetricProduct::update(const SystemMatrix& A) {
     if (w.size() < rows_) w.resize(rows_);
 }
 
-void SymmetricProduct::multiply(const std::vector<double>& x, std::vector<double>& y) const {
+double SymmetricProduct::multiply(const std::vector<double>& x, std::vector<double>& y) const {
   const int threads = static_cast<int>(reach_.size());
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(rows_);
+  double xy = 0;
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
     const int t = omp_get_thread_num();
@@ -78,14 +79,16 @@ void SymmetricProduct::multiply(const std::vector<double>& x, std::vector<double
       y[i] = s;
     }
 #pragma omp barrier
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) reduction(+ : xy)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       double s = 0;
       for (int u = 0; u < threads; ++u)
         if (static_cast<std::size_t>(i) >= first_[u] && static_cast<std::size_t>(i) < reach_[u]) s += scatter_[u][i];
       y[i] += s;
+      xy += x[i] * y[i];
     }
   }
+  return xy;
 }
 
 }  // namespace flotsam

@@ -21,8 +21,8 @@ class SymmetricProduct {
  public:
   // The copy of A, if A changed since the last call (its version).
   void update(const SystemMatrix& A);
-  // y = A x; x and y sized A.rows at least, distinct.
-  void multiply(const std::vector<double>& x, std::vector<double>& y) const;
+  // y = A x; x and y sized A.rows at least, distinct. Returns x . y (CG's p . A p, in the same pass).
+  double multiply(const std::vector<double>& x, std::vector<double>& y) const;
   std::size_t rows() const { return rows_; }
 
  private:

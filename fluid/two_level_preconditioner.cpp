@@ -45,27 +45,48 @@ TwoLevelPreconditioner::~TwoLevelPreconditioner() = default;
 bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
   const std::size_t n = A.rows;
   aggregate_.assign(n, -1);
-  std::int32_t next = 0;
-  // Pass 1: a row whose strong neighbours are all still free seeds an aggregate of itself and them.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (aggregate_[i] >= 0) continue;
-    const std::size_t o = i * A.stride;
-    double strongest = 0;
-    for (std::uint32_t k = 0; k < A.count[i]; ++k) strongest = std::max(strongest, -A.value[o + k]);
-    const double strong = strong_coupling * strongest;
-    bool free = true;
-    for (std::uint32_t k = 0; k < A.count[i] && free; ++k)
-      if (-A.value[o + k] >= strong) free = aggregate_[A.column[o + k]] < 0;
-    if (!free || A.count[i] == 0) continue;
-    aggregate_[i] = next;
-    for (std::uint32_t k = 0; k < A.count[i]; ++k)
-      if (-A.value[o + k] >= strong) aggregate_[A.column[o + k]] = next;
-    ++next;
+  // Pass 1, in blocks of consecutive rows (a fixed count, so that the aggregates do not depend on the
+  // thread count; one block for a small system): a row whose strong neighbours are all still free and in
+  // its block seeds an aggregate of itself and them. Numbered per block, then offset.
+  const std::size_t blocks = n > static_cast<std::size_t>(parallel_rows) ? aggregation_blocks : 1;
+  block_seeds_.assign(blocks + 1, 0);
+  const std::ptrdiff_t nb = static_cast<std::ptrdiff_t>(blocks);
+#pragma omp parallel for schedule(dynamic, 1) if (blocks > 1)
+  for (std::ptrdiff_t bl = 0; bl < nb; ++bl) {
+    const std::size_t lo = n * bl / blocks, hi = n * (bl + 1) / blocks;
+    std::int32_t next = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (aggregate_[i] >= 0) continue;
+      const std::size_t o = i * A.stride;
+      double strongest = 0;
+      for (std::uint32_t k = 0; k < A.count[i]; ++k) strongest = std::max(strongest, -A.value[o + k]);
+      const double strong = strong_coupling * strongest;
+      bool free = true;
+      for (std::uint32_t k = 0; k < A.count[i] && free; ++k)
+        if (-A.value[o + k] >= strong) {
+          const std::uint32_t j = A.column[o + k];
+          free = j >= lo && j < hi && aggregate_[j] < 0;
+        }
+      if (!free || A.count[i] == 0) continue;
+      aggregate_[i] = next;
+      for (std::uint32_t k = 0; k < A.count[i]; ++k)
+        if (-A.value[o + k] >= strong) aggregate_[A.column[o + k]] = next;
+      ++next;
+    }
+    block_seeds_[bl + 1] = static_cast<std::uint32_t>(next);
   }
-  // Pass 2: the rest join the aggregate they are most strongly coupled to; rows with no aggregated
-  // neighbour (isolated or pinned rows) make their own.
-  for (std::size_t i = 0; i < n; ++i) {
-    if (aggregate_[i] >= 0) continue;
+  for (std::size_t bl = 0; bl < blocks; ++bl) block_seeds_[bl + 1] += block_seeds_[bl];
+  const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(n);
+  if (blocks > 1) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::ptrdiff_t bl = 0; bl < nb; ++bl)
+      for (std::size_t i = n * bl / blocks; i < n * (bl + 1) / blocks; ++i)
+        if (aggregate_[i] >= 0) aggregate_[i] += static_cast<std::int32_t>(block_seeds_[bl]);
+  }
+  // Pass 2: the rest join the aggregate they are most strongly coupled to; rows with none (isolated or
+  // pinned rows) make their own. In one block, in row order (a row may join one joined in this pass);
+  // in blocks, pass 1's aggregates only, so that the rows are independent and taken in parallel.
+  auto strongest_aggregate = [&](std::size_t i) {
     const std::size_t o = i * A.stride;
     double strongest = 0;
     std::int32_t best = -1;
@@ -73,7 +94,21 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
       const std::int32_t a = aggregate_[A.column[o + k]];
       if (a >= 0 && -A.value[o + k] > strongest) strongest = -A.value[o + k], best = a;
     }
-    aggregate_[i] = best >= 0 ? best : next++;
+    return best;
+  };
+  std::int32_t next = static_cast<std::int32_t>(block_seeds_[blocks]);
+  if (blocks == 1) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (aggregate_[i] < 0) {
+        const std::int32_t best = strongest_aggregate(i);
+        aggregate_[i] = best >= 0 ? best : next++;
+      }
+  } else {
+    joined_.resize(n);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t i = 0; i < rows; ++i)
+      joined_[i] = aggregate_[i] >= 0 ? aggregate_[i] : strongest_aggregate(static_cast<std::size_t>(i));
+    for (std::size_t i = 0; i < n; ++i) aggregate_[i] = joined_[i] >= 0 ? joined_[i] : next++;
   }
   coarse_ = static_cast<std::size_t>(next);
   if (!additive_) build_ap(A);  // the multiplicative cycle's second residual

@@ -36,7 +36,13 @@ class TwoLevelPreconditioner {
   void build_ap(const SystemMatrix& A);
   void build_coarse(const SystemMatrix& A);  // A_c = P^T A P, its weak couplings lumped
   void restrict_to_aggregates(const std::vector<double>& r);  // rc = P^T r
-  std::vector<std::int32_t> aggregate_;  // per row
+  std::vector<std::int32_t> aggregate_, joined_;  // per row: its aggregate; the one pass 2 joins it to
+  // Blocks of rows aggregated in parallel. The rows next to a block's edge seed no aggregate across it,
+  // and the cell order makes a block a slab: over the 3D flood's first 10 steps 2 blocks took 463 CG
+  // iterations (9 396 aggregates), 4 blocks 473, 16 blocks 2 706 (4 744 seeds, most rows left alone).
+  // Fixed, so that the aggregates do not depend on the thread count.
+  static constexpr std::size_t aggregation_blocks = 2;
+  std::vector<std::uint32_t> block_seeds_;  // aggregates seeded per block, then their offsets
   std::vector<std::uint32_t> member_start_, member_;  // the rows of each aggregate
   // A P, row by row (ELLPACK like A): the coarse correction's effect on the residual without a full product
   std::size_t ap_stride_ = 0;

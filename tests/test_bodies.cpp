@@ -98,7 +98,10 @@ bodies:
 // 0.14 m off the floor and spun at 16 rad/s. After landing it rises by round-off-driven jiggle only:
 // 0.6-2.0 mm over pressure tolerances 0.9-1.1e-6 (the same code), 0.8-3.1 mm with the compact
 // single-precision product alone and 1.2-2.0 mm with the smaller aggregates alone, 1.2 mm with both at
-// 1e-6; "no bounce" is held at a tenth of the radius, 5 mm.
+// 1e-6; "no bounce" is held at a tenth of the radius, 5 mm. The mean speed after 0.7 s is round-off
+// driven too: 0.048-0.051 m/s over pressure tolerances 0.9-1.1e-6 (2 threads) before the coarse solve in
+// single precision, 0.040-0.061 m/s after (4.3 mm the highest rise); it is held at 0.08 m/s, against the
+// bounce's 0.14 m and 16 rad/s.
 TEST_CASE("a heavy body sinks to the floor and stays on it", "[bodies][validation]") {
   const char* text = R"(name: sink
 dimension: 2
@@ -133,7 +136,7 @@ bodies:
   CHECK(lowest > 0.05 - 0.001);
   CHECK(highest_after_landing < 0.05 + 0.005);  // no bounce
   CHECK(farthest < 0.02);                       // a fifth of its diameter
-  CHECK(speed_sum / late < 0.06);
+  CHECK(speed_sum / late < 0.08);
 }
 
 // Archimedes (issue 4): a 0.2 x 0.1 m box of density ratio 0.5 released at its Archimedes draft, 0.05 m,
