@@ -83,9 +83,12 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
       for (std::size_t i = n * bl / blocks; i < n * (bl + 1) / blocks; ++i)
         if (aggregate_[i] >= 0) aggregate_[i] += static_cast<std::int32_t>(block_seeds_[bl]);
   }
-  // Pass 2: the rest join the aggregate they are most strongly coupled to; rows with none (isolated or
-  // pinned rows) make their own. In one block, in row order (a row may join one joined in this pass);
-  // in blocks, pass 1's aggregates only, so that the rows are independent and taken in parallel.
+  // Pass 2: the rest join the aggregate they are most strongly coupled to, in row order (a row may join
+  // one that a row before it joined); rows with none (isolated or pinned rows) make their own. In blocks,
+  // first, in parallel, every row next to one of pass 1's aggregates; then the others, in row order.
+  // (Left alone, the rows that pass 1's aggregates do not reach along the blocks' edge made single-row
+  // aggregates, whose couplings fell under the coarse matrix's dropping threshold: a row with a zero row
+  // sum, and 24 of the 3D flood's first 223 solves found the coarse matrix not positive definite.)
   auto strongest_aggregate = [&](std::size_t i) {
     const std::size_t o = i * A.stride;
     double strongest = 0;
@@ -96,20 +99,19 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
     }
     return best;
   };
-  std::int32_t next = static_cast<std::int32_t>(block_seeds_[blocks]);
-  if (blocks == 1) {
-    for (std::size_t i = 0; i < n; ++i)
-      if (aggregate_[i] < 0) {
-        const std::int32_t best = strongest_aggregate(i);
-        aggregate_[i] = best >= 0 ? best : next++;
-      }
-  } else {
+  if (blocks > 1) {
     joined_.resize(n);
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t i = 0; i < rows; ++i)
       joined_[i] = aggregate_[i] >= 0 ? aggregate_[i] : strongest_aggregate(static_cast<std::size_t>(i));
-    for (std::size_t i = 0; i < n; ++i) aggregate_[i] = joined_[i] >= 0 ? joined_[i] : next++;
+    aggregate_.swap(joined_);
   }
+  std::int32_t next = static_cast<std::int32_t>(block_seeds_[blocks]);
+  for (std::size_t i = 0; i < n; ++i)
+    if (aggregate_[i] < 0) {
+      const std::int32_t best = strongest_aggregate(i);
+      aggregate_[i] = best >= 0 ? best : next++;
+    }
   coarse_ = static_cast<std::size_t>(next);
   if (!additive_) build_ap(A);  // the multiplicative cycle's second residual
   build_coarse(A);

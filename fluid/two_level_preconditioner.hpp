@@ -39,8 +39,8 @@ class TwoLevelPreconditioner {
   std::vector<std::int32_t> aggregate_, joined_;  // per row: its aggregate; the one pass 2 joins it to
   // Blocks of rows aggregated in parallel. The rows next to a block's edge seed no aggregate across it,
   // and the cell order makes a block a slab: over the 3D flood's first 10 steps 2 blocks took 463 CG
-  // iterations (9 396 aggregates), 4 blocks 473, 16 blocks 2 706 (4 744 seeds, most rows left alone).
-  // Fixed, so that the aggregates do not depend on the thread count.
+  // iterations, 4 blocks 473, 16 blocks 2 706 (measured while pass 2 still left the rows out of pass 1's
+  // reach on their own). Fixed, so that the aggregates do not depend on the thread count.
   static constexpr std::size_t aggregation_blocks = 2;
   std::vector<std::uint32_t> block_seeds_;  // aggregates seeded per block, then their offsets
   std::vector<std::uint32_t> member_start_, member_;  // the rows of each aggregate
