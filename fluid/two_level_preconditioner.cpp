@@ -117,7 +117,14 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
   build_coarse(A);
   if (coarse_ == 0) return true;
   auto& im = *impl_;
-  const bool ok = im.cholesky.factorise(static_cast<int>(coarse_), im.column_start, im.row, im.value);
+  bool ok = im.cholesky.factorise(static_cast<int>(coarse_), im.column_start, im.row, im.value);
+  if (!ok) {
+    // The lumping keeps the rows' sums, so a group of aggregates that the dropping cut off from every
+    // row with a positive sum (the free surface's, a pinned row's) is singular. Without the lumping the
+    // dropped couplings only add to the diagonal dominance: positive definite.
+    for (std::size_t a = 0; a < coarse_; ++a) im.value[im.column_start[a]] = im.diagonal[a];
+    ok = im.cholesky.factorise(static_cast<int>(coarse_), im.column_start, im.row, im.value);
+  }
   t_.resize(n);
   im.rc.resize(coarse_);
   im.ec.resize(coarse_);

@@ -96,3 +96,35 @@ TEST_CASE("pressure system: symmetric, solved by CG and CHOLMOD", "[ppe]") {
   check_solvers<2>();
   check_solvers<3>();
 }
+
+// Two chains of rows joined by a coupling 1e-4 of their others, only the first with a Dirichlet row (a
+// positive row sum): the coarse matrix's dropping cuts the second chain's aggregates off, and lumped
+// (rows' sums kept) they are singular. The preconditioner then builds its coarse matrix without the
+// lumping, which stays positive definite, instead of falling back to Jacobi.
+TEST_CASE("two-level preconditioner: a coarse block cut off by the dropping stays positive definite", "[ppe]") {
+  const std::size_t half = 30, n = 2 * half;
+  const double weak = 1e-4;
+  SystemMatrix A;
+  A.resize(n, 2);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t c = 0;
+    double diag = 0;
+    auto couple = [&](std::size_t j, double a) {
+      A.column[i * A.stride + c] = static_cast<std::uint32_t>(j), A.value[i * A.stride + c] = -a, ++c, diag += a;
+    };
+    if (i % half > 0 || i == half) couple(i - 1, i == half ? weak : 1.0);
+    if (i % half < half - 1 || i == half - 1) couple(i + 1, i == half - 1 ? weak : 1.0);
+    A.count[i] = c;
+    A.diagonal[i] = diag + (i == 0 ? 1.0 : 0.0);  // row 0 touches the free surface
+  }
+  std::vector<double> exact(n), b(n), x(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) exact[i] = 1.0 + 0.1 * std::sin(0.3 * static_cast<double>(i));
+  A.multiply(exact, b);
+  ConjugateGradient cg(1e-10, 5000, true, true);
+  const SolveReport rep = cg.solve(A, b, x);
+  CHECK(rep.converged);
+  CHECK_FALSE(rep.coarse_failed);
+  double err = 0;
+  for (std::size_t i = 0; i < n; ++i) err = std::max(err, std::abs(x[i] - exact[i]));
+  CHECK(err < 1e-4);  // the system's condition number is about 1e8
+}

@@ -38,9 +38,10 @@ def main():
         " CG iterations a step | mean time step | fastest water |"
     print(head)
     print("|" + "---|" * (head.count("|") - 1))
-    edges = np.arange(0.0, t[-1] + a.window, a.window)
+    windows = max(1, int(np.ceil(t[-1] / a.window - 1e-3)))  # a last step just past an edge stays in its window
+    edges = a.window * np.arange(windows + 1)
     for lo, hi in zip(edges[:-1], edges[1:]):
-        m = (t > lo + 1e-12) & (t <= hi + 1e-12)
+        m = (t > lo + 1e-12) & ((t <= hi + 1e-12) | (hi == edges[-1]))
         if not m.any():
             continue
         row = f"| {lo:.3g}–{min(hi, t[-1]):.3g} | {m.sum()} | {step_wall[m].mean():.3f} |"
