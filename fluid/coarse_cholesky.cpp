@@ -44,7 +44,8 @@ bool CoarseCholesky::factorise(int n, const std::vector<int>& column_start, cons
   if (!im.factor) return false;
   cholmod_factorize(&A, im.factor, &im.common);
   const cholmod_factor& L = *im.factor;
-  if (im.common.status != CHOLMOD_OK || L.minor < L.n || !L.is_super) return false;
+  // not positive definite: the factorisation stopped at column minor (a warning, status > 0, else fine)
+  if (im.common.status < CHOLMOD_OK || L.minor < L.n || !L.is_super) return false;
 
   // The supernodes in our own arrays: their first columns, row patterns and values (in float)
   const int ns = static_cast<int>(L.nsuper);
