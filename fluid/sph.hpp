@@ -71,7 +71,7 @@ Eigen::Matrix<double, Dim, Dim> correction_of(const Eigen::Matrix<double, Dim, D
 // With fluid_count, also how many fluid particles (itself included) each one has within the support
 // when it lies between two solids (particles of two bodies, or of a body and the tank's walls); the
 // largest count otherwise. With correction, also the kernel-gradient correction of every particle
-// (gradient_correction below, the identity for solids) from the same pass over the neighbours.
+// (correction_of above; the identity for solids) from the same pass over the neighbours.
 template <int Dim>
 void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
                        std::vector<std::uint16_t>* fluid_count = nullptr,
@@ -191,23 +191,6 @@ inline double velocity_divergence(const Particles<Dim>& p, const NeighbourList<D
     if (p.kind[j] == over) div += divergence_term(p, k, i, j, xij, r);
   });
   return div;
-}
-
-template <int Dim>
-void gradient_correction(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
-                         std::vector<Eigen::Matrix<double, Dim, Dim>>& L) {
-  using M = Eigen::Matrix<double, Dim, Dim>;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  L.resize(n);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    M m = M::Zero();
-    if (is_fluid(p.kind[i]))
-      for_each_neighbour(p, nl, i, [&](std::uint32_t, const Vec<Dim>& xij, double r) {
-        m -= p.volume * k.F(r) * xij * xij.transpose();
-      });
-    L[i] = correction_of<Dim>(m);
-  }
 }
 
 // The corrected difference form of the pressure gradient at particle i,

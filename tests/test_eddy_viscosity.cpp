@@ -25,7 +25,7 @@ void check_linear_field(KernelType type) {
   A(Dim - 1, Dim - 1) = -0.7;
   for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] = A * p.position[i];
   std::vector<Mat> correction;
-  gradient_correction(p, L.neighbours, L.kernel, correction);
+  summation_density(p, L.neighbours, L.kernel, nullptr, &correction);  // and the gradient correction
   std::vector<double> nu_t;
   const double cs = 0.12;
   const double largest = smagorinsky_viscosity(p, L.neighbours, L.kernel, correction, cs, L.dx, nu_t);
@@ -63,7 +63,7 @@ TEST_CASE("the viscous term with an eddy viscosity keeps the water's momentum", 
     p.velocity[i] = Vec<2>(std::sin(900 * x[0] + 300 * x[1]), std::cos(700 * x[1] - 200 * x[0]));
   }
   std::vector<Eigen::Matrix2d> correction;
-  gradient_correction(p, L.neighbours, L.kernel, correction);
+  summation_density(p, L.neighbours, L.kernel, nullptr, &correction);  // and the gradient correction
   std::vector<double> nu_t;
   const double largest = smagorinsky_viscosity(p, L.neighbours, L.kernel, correction, 0.12, L.dx, nu_t);
   REQUIRE(largest > 1e-5);
