@@ -41,7 +41,7 @@ void Isph<Dim>::particle_shifting(double last_dt) {
 
 template <int Dim>
 void Isph<Dim>::density_and_free_surface() {
-  summation_density(p_, neighbours_, kernel_, &fluid_count_, &correction_);  // and the gradient correction
+  summation_density(p_, neighbours_, kernel_, &fluid_count_, &correction_, &water_only_);  // and the gradient correction
   mark_free_surface(p_, par_.rho0, par_.beta, &fluid_count_, trapped_);
   ppe_.set_free_surface_pressure(p_, neighbours_, kernel_, correction_, dx_);
 }
@@ -127,7 +127,7 @@ void Isph<Dim>::pressure_acceleration() {
   for (std::ptrdiff_t i = 0; i < n; ++i)
     if (is_fluid(p_.kind[i]))  // applied in advance(); a solid's particle: over its body's density
       pressure_acceleration_[i] =
-          -pressure_gradient(p_, neighbours_, kernel_, correction_[i], i) / p_.material_density[i];
+          -pressure_gradient(p_, neighbours_, kernel_, correction_[i], i, water_only_[i]) / p_.material_density[i];
   pressure_reactions();
 }
 

@@ -213,7 +213,7 @@ void PressurePoisson<Dim>::set_free_surface_pressure(Particles<Dim>& p, const Ne
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (is_fluid(p.kind[i]) && p.free_surface[i])  // the corrector's gradient
-      surface_pressure_[i] = 0.5 * dx * pressure_gradient(p, nl, k, correction[i], i).norm();
+      surface_pressure_[i] = 0.5 * dx * pressure_gradient(p, nl, k, correction[i], i, false).norm();  // no fit
   }
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)

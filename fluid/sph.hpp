@@ -71,20 +71,24 @@ Eigen::Matrix<double, Dim, Dim> correction_of(const Eigen::Matrix<double, Dim, D
 // With fluid_count, also how many fluid particles (itself included) each one has within the support
 // when it lies between two solids (particles of two bodies, or of a body and the tank's walls); the
 // largest count otherwise. With correction, also the kernel-gradient correction of every particle
-// (correction_of above; the identity for solids) from the same pass over the neighbours.
+// (correction_of above; the identity for solids) from the same pass over the neighbours. With
+// water_only, whether all its neighbours are water (pressure_gradient's fit is for those alone).
 template <int Dim>
 void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
                        std::vector<std::uint16_t>* fluid_count = nullptr,
-                       std::vector<Eigen::Matrix<double, Dim, Dim>>* correction = nullptr) {
+                       std::vector<Eigen::Matrix<double, Dim, Dim>>* correction = nullptr,
+                       std::vector<std::uint8_t>* water_only = nullptr) {
   using M = Eigen::Matrix<double, Dim, Dim>;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   const double self = k.W(0.0);
   if (fluid_count) fluid_count->resize(p.size());
   if (correction) correction->resize(p.size());
+  if (water_only) water_only->resize(p.size());
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!is_fluid(p.kind[i])) {
       if (correction) (*correction)[i] = M::Identity();
+      if (water_only) (*water_only)[i] = 0;
       continue;
     }
     M m = M::Zero();
@@ -92,10 +96,11 @@ void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Ke
     unsigned fluid = 1;
     constexpr std::int64_t none = -2;  // solids: a body's index, or -1 for the tank's walls
     std::int64_t solid = none;
-    bool between = false;
+    bool between = false, water = true;
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
       sum += k.W(r);
       if (correction) m -= p.volume * k.F(r) * xij * xij.transpose();
+      water = water && p.kind[j] == ParticleKind::water;
       if (is_fluid(p.kind[j])) {
         ++fluid;
         return;
@@ -106,6 +111,7 @@ void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Ke
     });
     p.density[i] = p.mass * sum;
     if (correction) (*correction)[i] = correction_of<Dim>(m);
+    if (water_only) (*water_only)[i] = water;
     if (fluid_count) (*fluid_count)[i] = between ? static_cast<std::uint16_t>(std::min(fluid, 65535u)) : 65535;
   }
 }
@@ -206,10 +212,11 @@ inline double velocity_divergence(const Particles<Dim>& p, const NeighbourList<D
 // bodies, and for spray, P_i is kept (the fit there sharpened the impact peaks); so it is for the
 // free-surface particles, whose P_i is their Dirichlet value (with the fit there still water slowly went
 // unstable: 5.6e-2 J after 8 s). One pass over the neighbours gathers both
-// sum_j P_j grad W_ij and sum_j grad W_ij, and the fit's moments.
+// sum_j P_j grad W_ij and sum_j grad W_ij, and the fit's moments. `water_only`: whether all of i's
+// neighbours are water (summation_density's pass tells), so that the others gather no fit.
 template <int Dim>
 inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
-                                  const Eigen::Matrix<double, Dim, Dim>& L, std::size_t i) {
+                                  const Eigen::Matrix<double, Dim, Dim>& L, std::size_t i, bool water_only) {
   using M = Eigen::Matrix<double, Dim + 1, Dim + 1>;
   using V1 = Eigen::Matrix<double, Dim + 1, 1>;
   const double Pi = p.pressure[i], w0 = k.W(0.0);
@@ -218,14 +225,13 @@ inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const NeighbourList<D
   m(0, 0) = w0;
   V1 rhs = V1::Zero();
   rhs[0] = w0 * Pi;
-  const bool surface = p.free_surface[i];  // keeps its Dirichlet value: no fit to gather
-  bool water_only = true;
+  // a free-surface particle keeps its Dirichlet value, one by a wall or a body its P_i: no fit to gather
+  const bool fit = water_only && !p.free_surface[i];
   for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
     const Vec<Dim> g = k.F(r) * xij;
     pressure_sum += p.pressure[j] * g;
     kernel_sum += g;
-    water_only = water_only && p.kind[j] == ParticleKind::water;
-    if (surface) return;
+    if (!fit) return;
     V1 v;
     v[0] = 1;
     v.template tail<Dim>() = -xij;
@@ -234,7 +240,7 @@ inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const NeighbourList<D
     rhs += w * p.pressure[j] * v;
   });
   double fitted = Pi;
-  if (water_only && !surface) {
+  if (fit) {
     // the neighbours' weighted spread: about 0.31 h^2 with a full support, 0.14 h^2 across a flat surface
     const Vec<Dim> mean = m.template block<Dim, 1>(1, 0) / m(0, 0);
     const Eigen::Matrix<double, Dim, Dim> spread =

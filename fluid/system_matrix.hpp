@@ -25,9 +25,10 @@ struct SystemMatrix {
     stride = row_stride;
     diagonal.resize(n);
     count.resize(n);
-    if (column.size() < n * stride) {
-      column.resize(n * stride);
-      value.resize(n * stride);
+    if (column.size() < n * stride) {  // with headroom: the wetted walls add rows step after step
+      const std::size_t capacity = n * stride + n * stride / 4;
+      column = std::vector<std::uint32_t>(capacity);  // not resize(): the old entries need no copy
+      value = std::vector<double>(capacity);
     }
   }
 

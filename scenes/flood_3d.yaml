@@ -9,7 +9,7 @@
 name: flood-3d
 dimension: 3
 fluid: { model: isph, spacing: 0.014, pressure_poisson: { preconditioner: two_level_additive } }
-time: { end: 2.0 }
+time: { end: 2.0, cfl: 0.25 }   # the top of ISPH's usual 0.1-0.25: 20 % fewer steps, the same 2D validation errors (docs/performance.md)
 coupling_tolerance: 0.01   # 0.1 m/s^2: two sub-iterations a step instead of three (docs/performance.md)
 tank: { size: [3.2, 1.0, 0.8], walls: [left, right, front, back, bottom] }
 water:
