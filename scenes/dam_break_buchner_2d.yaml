@@ -22,4 +22,15 @@ probes:
   - { name: P1, kind: pressure, position: [3.22, 0.07], to: [3.22, 0.16] }
   - { name: P2, kind: pressure, position: [3.22, 0.494], to: [3.22, 0.584] }
   - { name: front_level, kind: water_level, position: [2.5, 0] }
+validation:
+  - name: P1
+    quantity: { probe: P1 }
+    reference:
+      file: ../tests/data/buchner_2002_dambreak_pressure_P1.csv
+      time: t_nondim
+      value: p_nondim
+      time_scale: sqrt(0.6 / g)         # t = T sqrt(H / g)
+      value_scale: 1000 * g * 0.6       # p = P rho g H
+    window: [0.5, 1.2]                  # 2.0 <= T <= 4.85: the impact and the run-up
+    tolerance: 0.25   # rms over the peak; measured 17.8 % (the impact peak is sharp)
 output: { file: dam-break-buchner-2d.h5, every: 0.02 }

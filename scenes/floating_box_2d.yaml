@@ -31,4 +31,10 @@ damping_zones:
 probes:
   - { name: level_left, kind: water_level, position: [0.15, 0] }
   - { name: level_right, kind: water_level, position: [0.85, 0] }
+validation:
+  - name: draft
+    quantity: { draft: box, levels: [level_left, level_right] }
+    reference: { formula: '0.05' }      # Archimedes: density ratio 0.5 times the box's 0.1 m height
+    window: [3.0, 6.0]
+    tolerance: 0.10   # rms of the draft over 0.05 m; measured 6.7 % (the box heaves by a few mm; the mean is within 5 %)
 output: { file: floating-box-2d.h5, every: 0.05 }

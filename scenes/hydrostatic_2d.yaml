@@ -16,4 +16,18 @@ time: { end: 2.0, cfl: 0.2, max_dt: 2.0e-3 }
 tank: { size: [0.5, 0.5], walls: [left, right, bottom] }
 water:
   - box: { min: [0, 0], max: [0.5, 0.3] }
+probes:
+  - { name: bottom, kind: pressure, position: [0.25, 0.0] }
+  - { name: mid_depth, kind: pressure, position: [0.25, 0.15] }
+validation:
+  - name: bottom_pressure
+    quantity: { probe: bottom }
+    reference: { formula: 1000 * g * 0.3 }  # rho g H at the floor
+    window: [0.5, 2.0]
+    tolerance: 0.03   # measured -2.2 %: the sensor averages the water within a kernel radius above the floor
+  - name: mid_depth_pressure
+    quantity: { probe: mid_depth }
+    reference: { formula: 1000 * g * 0.15 }
+    window: [0.5, 2.0]
+    tolerance: 0.01   # measured 0.09 %
 output: { file: hydrostatic-2d.h5, every: 0.05 }

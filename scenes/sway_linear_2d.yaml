@@ -17,4 +17,11 @@ water:
 probes:
   - { name: left, kind: water_level, position: [0.05, 0] }
   - { name: right, kind: water_level, position: [0.55, 0] }
+validation:
+  - name: right_level
+    quantity: { probe: right }
+    reference: { file: tables/sway_linear_right.csv, time: t, value: level }   # tools/sloshing_theory.py
+    window: [0, 2.5]
+    relative: false      # metres: the still level would swamp a relative error
+    tolerance: 0.002   # m, rms; measured 1.44 mm (largest 4.5 mm) against a 7.5 mm slosh
 output: { file: sway-linear-2d.h5, every: 0.05 }

@@ -1,6 +1,7 @@
 // The flotsam program: `flotsam run SCENE` and `flotsam check SCENE`.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <omp.h>
 #include <unistd.h>
 
@@ -9,6 +10,7 @@
 
 #include "scene.hpp"
 #include "simulation.hpp"
+#include "study.hpp"
 #include "version.hpp"
 
 using namespace flotsam;
@@ -47,6 +49,24 @@ std::string clock_text(double s) {
   return fmt::format("{:02d}:{:02d}:{:02d}", t / 3600, (t / 60) % 60, t % 60);
 }
 
+// The validation entries' errors beside the run's wall time; true if any failed.
+bool print_validation(const std::vector<ValidationResult>& results, double wall) {
+  auto show = [](const ValidationResult& r, double e) {
+    return r.relative ? fmt::format("{:.3g} %", 100 * e) : fmt::format("{:.4g} {}", e, r.unit);
+  };
+  fmt::print("validation ({} entr{}, run wall time {:.2f} s):\n", results.size(), results.size() > 1 ? "ies" : "y", wall);
+  bool failed = false;
+  for (const auto& r : results) {
+    fmt::print("  {:<20} {}: rms {}, max {} over {} points; ", r.name, r.what, show(r, r.rms), show(r, r.max),
+               r.points);
+    if (!r.note.empty()) fmt::print("FAILED: {}\n", r.note);
+    else fmt::print("{} error {} {}: {}\n", r.measure, r.passed ? "within" : "above", show(r, r.tolerance),
+                    r.passed ? "passed" : "FAILED");
+    failed = failed || !r.passed;
+  }
+  return failed;
+}
+
 template <int Dim>
 int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
   Simulation<Dim> sim(scene);
@@ -83,6 +103,10 @@ int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
     fmt::print("spilled: {} water particles ({:.3g} kg) left the tank over its walls' top, the first at t = {:.6g} s; "
                "the run went on without them\n",
                sim.spilled(), sim.spilled() * p.mass * (Dim == 2 ? sim.scene().depth : 1.0), sim.first_spill());
+  if (const auto& w = sim.through_walls(); w.most > 0)
+    fmt::print("through walls: water was found more than a spacing behind a wall's surface, {} particles at most at "
+               "once; the first, particle {}, at t = {:.6g} s behind the {} wall (docs/stability.md)\n",
+               w.most, w.first_particle, w.first_time, w.first_wall);
   if (const auto& c = sim.coupling_shortfall(); c.steps > 0)
     fmt::print("strong coupling: {} of {} steps reached coupling_iterations ({}) above the tolerance and went on with "
                "their best iterate; the largest residual {:.3g} m/s^2, body '{}' at t = {:.6g} s (/stats/coupling_residual)\n",
@@ -91,6 +115,11 @@ int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
     fmt::print("pressure solves: the two-level preconditioner's coarse matrix was not positive definite in {} of {} "
                "solves; they ran with the Jacobi preconditioner and converged\n",
                f->coarse_fallbacks(), f->solves());
+  if (!sim.validation().empty()) {
+    const auto results = sim.validation().results();
+    out.write_validation(results, wall, sim.steps());
+    if (print_validation(results, wall) && status == 0) status = 4;
+  }
   double staged = 0;
   for (const auto& s : sim.stages()) staged += s.seconds;
   for (const auto& s : sim.stages())
@@ -131,10 +160,22 @@ int main(int argc, char** argv) {
                     "print each stage's change of the water's kinetic and potential energy at the end");
   CLI::App* check_cmd = app.add_subcommand("check", "validate a scene and print it resolved, with its stages");
   add_common(check_cmd);
+  CLI::App* study_cmd = app.add_subcommand("study", "run a scene over a grid of overrides and tabulate error against run time");
+  std::string study_path;
+  study_cmd->add_option("study", study_path, "study file (YAML; docs/studies.md)")->required();
+  bool study_check = false;
+  study_cmd->add_flag("--check", study_check, "check the study and every combination's scene, run nothing");
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);
 
   try {
+    if (study_cmd->parsed()) {
+      const Study study = load_study(study_path);
+      if (!study_check) return run_study(study, std::filesystem::read_symlink("/proc/self/exe").string());
+      fmt::print("# {}: valid; {} runs of {}, reporting {}\n", study_path, study.combinations().size(), study.scene,
+                 study.errors.empty() ? std::string("no validation entry") : fmt::format("{}", fmt::join(study.errors, ", ")));
+      return 0;
+    }
     const Scene scene = load_scene(scene_path, sets);
     if (check_cmd->parsed()) {
       fmt::print("# {}: valid\n{}", scene_path, to_yaml(scene));

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "validation.hpp"
+
 namespace flotsam {
 
 namespace {
@@ -225,6 +227,38 @@ void Output::write_frame(double time, const Particles<Dim>& p) {
   frame_sizes_.push_back(n);
   flush();
   write_xdmf();
+}
+
+void Output::write_validation(const std::vector<ValidationResult>& results, double wall_time, std::size_t steps) {
+  if (results.empty()) return;
+  H5::Group group = impl_->file.createGroup("/validation");
+  auto series = [](H5::Group& g, const char* name, const std::vector<double>& v) {
+    hsize_t n = v.size();
+    g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &n)).write(v.data(), H5::PredType::NATIVE_DOUBLE);
+  };
+  for (const auto& r : results) {
+    H5::Group g = group.createGroup(r.name);
+    string_attribute(g, "quantity", r.what);
+    string_attribute(g, "unit", r.unit);
+    string_attribute(g, "note", r.note);
+    string_attribute(g, "measure", r.measure);
+    scalar_attribute(g, "rms_error", H5::PredType::NATIVE_DOUBLE, r.rms);
+    scalar_attribute(g, "max_error", H5::PredType::NATIVE_DOUBLE, r.max);
+    scalar_attribute(g, "error", H5::PredType::NATIVE_DOUBLE, r.error);
+    scalar_attribute(g, "tolerance", H5::PredType::NATIVE_DOUBLE, r.tolerance);
+    scalar_attribute(g, "relative", H5::PredType::NATIVE_INT, static_cast<int>(r.relative));
+    scalar_attribute(g, "reference_peak", H5::PredType::NATIVE_DOUBLE, r.scale);
+    scalar_attribute(g, "passed", H5::PredType::NATIVE_INT, static_cast<int>(r.passed));
+    scalar_attribute(g, "points", H5::PredType::NATIVE_INT, static_cast<int>(r.points));
+    scalar_attribute(g, "wall_time", H5::PredType::NATIVE_DOUBLE, wall_time);
+    scalar_attribute(g, "steps", H5::PredType::NATIVE_INT, static_cast<int>(steps));
+    series(g, "time", r.time);
+    series(g, "value", r.value);
+    series(g, "reference_time", r.reference_time);
+    series(g, "reference_value", r.reference_value);
+    series(g, "run_value", r.run_value);
+  }
+  impl_->file.flush(H5F_SCOPE_GLOBAL);
 }
 
 void Output::flush() {

@@ -11,6 +11,8 @@
 
 namespace flotsam {
 
+struct ValidationResult;
+
 struct StepStatistics {
   double time, dt, wall_time, kinetic_energy, max_velocity, water_volume;
   int ppe_iterations;
@@ -65,6 +67,9 @@ class Output {
   // carry in the frames' `body` dataset (after the bodies'); no datasets (their forces are probes).
   void declare_obstacles(const std::vector<std::pair<std::string, std::string>>& name_shape, int first_index);
   void record_bodies(double time, const std::vector<BodyRow>& rows);
+  // /validation/<name>: the run's samples (time, value), the compared points (reference_time,
+  // reference_value, run_value) and the errors as attributes, with the run's wall time and steps.
+  void write_validation(const std::vector<ValidationResult>& results, double wall_time, std::size_t steps);
   void flush();  // statistics rows, then the HDF5 buffers to disk
   std::size_t frames() const { return frame_times_.size(); }
   const std::string& path() const { return path_; }

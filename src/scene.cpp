@@ -16,7 +16,9 @@
 #include <set>
 #include <sstream>
 
+#include "checked_yaml.hpp"
 #include "cubic_spline.hpp"
+#include "expression.hpp"
 #include "triangle_mesh.hpp"
 
 namespace flotsam {
@@ -29,207 +31,7 @@ const std::vector<std::string>& wall_names(int dimension) {
 
 namespace {
 
-struct Context {
-  std::string file;
-  std::vector<std::string> overridden;  // keys set from the command line, in message form
-};
-
-std::string location(const Context& c, const YAML::Node& n, const std::string& path) {
-  for (const auto& o : c.overridden)
-    if (path == o || path.starts_with(o + ".") || path.starts_with(o + "[")) return "--set " + o;
-  const YAML::Mark m = n.Mark();
-  if (m.line < 0) return c.file;
-  return fmt::format("{}:{}:{}", c.file, m.line + 1, m.column + 1);
-}
-
-[[noreturn]] void fail(const Context& c, const YAML::Node& n, const std::string& path,
-                       const std::string& msg) {
-  throw SceneError(fmt::format("{}: {}: {}", location(c, n, path), path, msg));
-}
-
-std::string show(const YAML::Node& n) {
-  if (!n.IsDefined() || n.IsNull()) return "nothing";
-  if (n.IsScalar()) return "'" + n.Scalar() + "'";
-  if (n.IsSequence()) return "a list";
-  return "a mapping";
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> d(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) d[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t prev = d[0];
-    d[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t t = d[j];
-      d[j] = std::min({d[j] + 1, d[j - 1] + 1, prev + (a[i - 1] != b[j - 1])});
-      prev = t;
-    }
-  }
-  return d[b.size()];
-}
-
-// A mapping whose keys are declared as they are read; finish() rejects every other key.
-class Map {
- public:
-  Map(const Context& c, const YAML::Node& n, std::string path) : c_(c), n_(n), path_(std::move(path)) {
-    if (!n.IsMap()) fail(c, n, path_.empty() ? "scene" : path_, "expected a mapping (key: value), got " + show(n));
-  }
-  YAML::Node operator[](const std::string& key) {
-    allowed_.push_back(key);
-    return n_[key];
-  }
-  bool has(const std::string& key) const { return n_[key].IsDefined() && !n_[key].IsNull(); }
-  std::string path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
-  const YAML::Node& node() const { return n_; }
-  const Context& context() const { return c_; }
-  [[noreturn]] void missing(const std::string& key, const std::string& what) const {
-    // A misspelling of the missing key is the likeliest cause: point at it.
-    for (const auto& kv : n_) {
-      const std::string other = kv.first.as<std::string>();
-      if (other != key && edit_distance(other, key) <= 2) {
-        fail(c_, kv.first, path(other),
-             fmt::format("unknown key; did you mean '{}'? ({} is required: {})", key, path(key), what));
-      }
-    }
-    fail(c_, n_, path(key), "required key is missing (" + what + ")");
-  }
-  void finish() const {
-    for (const auto& kv : n_) {
-      const std::string key = kv.first.as<std::string>();
-      if (std::find(allowed_.begin(), allowed_.end(), key) != allowed_.end()) continue;
-      std::string hint;
-      for (const auto& a : allowed_)
-        if (edit_distance(key, a) <= 2) hint = fmt::format("; did you mean '{}'?", a);
-      fail(c_, kv.first, path(key),
-           fmt::format("unknown key (expected one of: {}){}", fmt::join(allowed_, ", "), hint));
-    }
-  }
-
- private:
-  const Context& c_;
-  const YAML::Node n_;
-  std::string path_;
-  std::vector<std::string> allowed_;
-};
-
-double to_number(const Context& c, const YAML::Node& n, const std::string& path, const std::string& what) {
-  if (n.IsScalar()) {
-    try {
-      const double v = n.as<double>();
-      if (std::isfinite(v)) return v;
-    } catch (const YAML::Exception&) {
-    }
-  }
-  fail(c, n, path, fmt::format("expected {}, got {}", what, show(n)));
-}
-
-// A number with optional default, checked against [lo, hi] (open ends where asked).
-struct Range {
-  double lo = -std::numeric_limits<double>::infinity();
-  double hi = std::numeric_limits<double>::infinity();
-  bool lo_open = false, hi_open = false;
-};
-constexpr Range positive{0.0, std::numeric_limits<double>::infinity(), true, false};
-constexpr Range non_negative{0.0, std::numeric_limits<double>::infinity(), false, false};
-
-double number(Map& m, const std::string& key, const std::string& what, Range r = {},
-              const double* fallback = nullptr) {
-  const YAML::Node n = m[key];
-  const std::string path = m.path(key);
-  if (!m.has(key)) {
-    if (fallback) return *fallback;
-    m.missing(key, what);
-  }
-  const double v = to_number(m.context(), n, path, what);
-  const bool ok = (r.lo_open ? v > r.lo : v >= r.lo) && (r.hi_open ? v < r.hi : v <= r.hi);
-  if (!ok)
-    fail(m.context(), n, path,
-         fmt::format("expected {} in {}{}, {}{}, got {}", what, r.lo_open ? "(" : "[", r.lo, r.hi,
-                     r.hi_open ? ")" : "]", n.Scalar()));
-  return v;
-}
-double number(Map& m, const std::string& key, const std::string& what, Range r, double fallback) {
-  return number(m, key, what, r, &fallback);
-}
-
-int integer(Map& m, const std::string& key, const std::string& what, int lo, int hi, int fallback) {
-  const YAML::Node n = m[key];
-  if (!m.has(key)) return fallback;
-  int v = 0;
-  try {
-    v = n.as<int>();
-  } catch (const YAML::Exception&) {
-    fail(m.context(), n, m.path(key), fmt::format("expected {} (a whole number), got {}", what, show(n)));
-  }
-  if (v < lo || v > hi)
-    fail(m.context(), n, m.path(key), fmt::format("expected {} from {} to {}, got {}", what, lo, hi, v));
-  return v;
-}
-
-std::string choice(Map& m, const std::string& key, const std::vector<std::string>& options,
-                   const std::string& fallback) {
-  const YAML::Node n = m[key];
-  if (!m.has(key)) {
-    if (!fallback.empty()) return fallback;
-    m.missing(key, fmt::format("one of: {}", fmt::join(options, ", ")));
-  }
-  if (n.IsScalar() && std::find(options.begin(), options.end(), n.Scalar()) != options.end())
-    return n.Scalar();
-  fail(m.context(), n, m.path(key), fmt::format("expected one of: {}, got {}", fmt::join(options, ", "), show(n)));
-}
-
-bool boolean(Map& m, const std::string& key, bool fallback) {
-  const YAML::Node n = m[key];
-  if (!m.has(key)) return fallback;
-  if (n.IsScalar() && (n.Scalar() == "true" || n.Scalar() == "false")) return n.Scalar() == "true";
-  fail(m.context(), n, m.path(key), "expected true or false, got " + show(n));
-}
-
-std::string text(Map& m, const std::string& key, const std::string& fallback) {
-  const YAML::Node n = m[key];
-  if (!m.has(key)) return fallback;
-  if (!n.IsScalar()) fail(m.context(), n, m.path(key), "expected a text, got " + show(n));
-  return n.Scalar();
-}
-
-std::vector<double> vector(const Context& c, const YAML::Node& n, const std::string& path, int dim,
-                           const std::string& what) {
-  if (!n.IsSequence() || static_cast<int>(n.size()) != dim)
-    fail(c, n, path, fmt::format("expected {} as a list of {} numbers, got {}", what, dim, show(n)));
-  std::vector<double> v;
-  for (std::size_t i = 0; i < n.size(); ++i)
-    v.push_back(to_number(c, n[i], fmt::format("{}[{}]", path, i), what));
-  return v;
-}
-
-std::vector<double> vector(Map& m, const std::string& key, int dim, const std::string& what,
-                           const std::vector<double>& fallback = {}) {
-  const YAML::Node n = m[key];
-  if (!m.has(key)) {
-    if (!fallback.empty()) return fallback;
-    m.missing(key, what);
-  }
-  return vector(m.context(), n, m.path(key), dim, what);
-}
-
-std::vector<std::string> choices(Map& m, const std::string& key, const std::vector<std::string>& options,
-                                 const std::vector<std::string>& fallback) {
-  const YAML::Node n = m[key];
-  if (!m.has(key)) return fallback;
-  if (!n.IsSequence()) fail(m.context(), n, m.path(key), "expected a list, got " + show(n));
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < n.size(); ++i) {
-    const YAML::Node e = n[i];
-    const std::string p = fmt::format("{}[{}]", m.path(key), i);
-    if (!e.IsScalar() || std::find(options.begin(), options.end(), e.Scalar()) == options.end())
-      fail(m.context(), e, p, fmt::format("expected one of: {}, got {}", fmt::join(options, ", "), show(e)));
-    if (std::find(out.begin(), out.end(), e.Scalar()) != out.end())
-      fail(m.context(), e, p, fmt::format("'{}' is listed twice", e.Scalar()));
-    out.push_back(e.Scalar());
-  }
-  return out;
-}
+using namespace checked_yaml;
 
 // A direction: `dim` numbers, not all zero, made unit.
 std::vector<double> unit_vector(Map& m, const std::string& key, int dim, const std::string& what,
@@ -430,6 +232,234 @@ void read_shape(const Context& c, Map& m, const std::string& p, const Scene& s, 
   if (thinnest < 2 * s.fluid.spacing)
     fail(c, shape, sp, fmt::format("the body is {} m thin, less than two particle spacings ({} m): refine fluid.spacing "
                                    "or thicken the body", thinnest, 2 * s.fluid.spacing));
+}
+
+// A reference table (CSV) of a validation entry: lines starting with '#' skipped, then a header of column
+// names, then rows of numbers; the two named columns, scaled. Errors name the file and line.
+std::vector<std::array<double, 2>> read_reference_table(const std::string& path, const std::string& time_column,
+                                                        const std::string& value_column, double time_scale,
+                                                        double value_scale) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(fmt::format("cannot open the reference table {}", path));
+  std::vector<std::string> header;
+  std::size_t ti = 0, vi = 0;
+  std::vector<std::array<double, 2>> rows;
+  std::string line;
+  auto cells = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream ss(l);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) {
+      const auto a = cell.find_first_not_of(" \t\r"), b = cell.find_last_not_of(" \t\r");
+      out.push_back(a == std::string::npos ? "" : cell.substr(a, b - a + 1));
+    }
+    return out;
+  };
+  for (int number = 1; std::getline(in, line); ++number) {
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    const std::vector<std::string> row = cells(line);
+    if (header.empty()) {
+      header = row;
+      for (const auto& [name, index] : {std::pair{time_column, &ti}, std::pair{value_column, &vi}}) {
+        const auto at = std::find(header.begin(), header.end(), name);
+        if (at == header.end())
+          throw std::runtime_error(fmt::format("{}:{}: no column '{}' (the header names: {})", path, number, name,
+                                               fmt::join(header, ", ")));
+        *index = static_cast<std::size_t>(at - header.begin());
+      }
+      continue;
+    }
+    if (row.size() != header.size())
+      throw std::runtime_error(
+          fmt::format("{}:{}: {} values where the header names {} columns", path, number, row.size(), header.size()));
+    std::array<double, 2> tv{};
+    for (int k = 0; k < 2; ++k) {
+      const std::string& cell = row[k == 0 ? ti : vi];
+      std::size_t used = 0;
+      double v = 0;
+      try {
+        v = std::stod(cell, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != cell.size() || !std::isfinite(v))
+        throw std::runtime_error(fmt::format("{}:{}: '{}' in column '{}' is not a finite number", path, number, cell,
+                                             k == 0 ? time_column : value_column));
+      tv[k] = v * (k == 0 ? time_scale : value_scale);
+    }
+    rows.push_back(tv);  // in any order: an experiment's repeats are points of one curve
+  }
+  if (header.empty()) throw std::runtime_error(fmt::format("{}: no header line (column names)", path));
+  if (rows.empty()) throw std::runtime_error(fmt::format("{}: no rows under the header", path));
+  return rows;
+}
+
+// A number given as such or as a formula of g (`sqrt(0.2 / (2 * g))`), evaluated once.
+double scale_number(Map& m, const std::string& key, const std::string& what, double g) {
+  if (!m.has(key)) {
+    m[key];
+    return 1.0;
+  }
+  const YAML::Node n = m[key];
+  double v = 0;
+  if (n.IsScalar()) {
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      try {
+        v = Expression(n.Scalar(), {"g"}).evaluate({g});
+      } catch (const ExpressionError& e) {
+        fail(m.context(), n, m.path(key), fmt::format("{} at character {} of '{}'", e.what(), e.column, n.Scalar()));
+      }
+    }
+  }
+  if (!n.IsScalar() || !std::isfinite(v) || v <= 0)
+    fail(m.context(), n, m.path(key), fmt::format("expected {} (a positive number or a formula of g), got {}", what, show(n)));
+  return v;
+}
+
+// validation: the entries, each a quantity, a reference, a window and a tolerance (docs/scene-files.md).
+void read_validation(const Context& c, Map& top, Scene& s) {
+  if (!top.has("validation")) {
+    top["validation"];
+    return;
+  }
+  const int dim = s.dimension;
+  const YAML::Node list = top["validation"];
+  if (!list.IsSequence()) fail(c, list, "validation", "expected a list of entries, got " + show(list));
+  double g = 0;
+  for (double x : s.gravity) g += x * x;
+  g = std::sqrt(g);
+  const std::vector<std::string> axes = dim == 2 ? std::vector<std::string>{"x", "y"}
+                                                 : std::vector<std::string>{"x", "y", "z"};
+  auto axis_index = [&](const std::string& a) {
+    return static_cast<int>(std::find(axes.begin(), axes.end(), a) - axes.begin());
+  };
+  auto find_probe = [&](Map& m, const std::string& key, const std::string& name) -> const Probe& {
+    for (const auto& p : s.probes)
+      if (p.name == name) return p;
+    fail(c, m.node()[key], m.path(key), fmt::format("no probe is named '{}'", name));
+  };
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const std::string p = fmt::format("validation[{}]", i);
+    Map m(c, list[i], p);
+    ValidationSpec v;
+    v.name = group_name(m, "/validation", s.validation);
+    // the quantity: exactly one of front, probe, body, draft
+    if (!m.has("quantity")) m.missing("quantity", "a mapping with one of front, probe, body, draft");
+    Map q(c, m["quantity"], p + ".quantity");
+    std::vector<std::string> given;
+    for (const char* k : {"front", "probe", "body", "draft"})
+      if (q.has(k)) given.push_back(k);
+    if (given.size() != 1)
+      fail(c, q.node(), p + ".quantity", fmt::format("expected exactly one of front, probe, body, draft, got {}",
+                                                given.empty() ? "none" : fmt::format("{}", fmt::join(given, " and "))));
+    v.quantity = given[0];
+    if (v.quantity == "front") {
+      v.axis = axis_index(choice(q, "front", axes, ""));  // the water's largest coordinate, from the tank's origin
+    } else if (v.quantity == "probe") {
+      v.probe = text(q, "probe", "");
+      const Probe& probe = find_probe(q, "probe", v.probe);
+      if (probe.reads_force()) {
+        std::vector<std::string> options = axes;
+        options.push_back("magnitude");
+        v.component = choice(q, "component", options, "magnitude");
+      } else if (q.has("component")) {
+        fail(c, q.node()["component"], q.path("component"),
+             fmt::format("the {} probe '{}' reads one value: component is for force and contact probes", probe.kind,
+                         probe.name));
+      }
+    } else {
+      v.body = text(q, v.quantity, "");
+      if (std::none_of(s.bodies.begin(), s.bodies.end(), [&](const BodySpec& b) { return b.name == v.body; }))
+        fail(c, q.node()[v.quantity], q.path(v.quantity), fmt::format("no body is named '{}'", v.body));
+      if (v.quantity == "body") {
+        v.value = choice(q, "value", {"position", "velocity", "speed", "angle"}, "");
+        if (v.value == "position" || v.value == "velocity") {
+          v.axis = axis_index(choice(q, "component", axes, ""));
+        } else if (q.has("component")) {
+          fail(c, q.node()["component"], q.path("component"), "a body's " + v.value + " has no component");
+        }
+        if (v.value == "angle") v.angle_axis = rotation_axis(q, dim, "the axis the angle is measured about", "body");
+      } else {  // draft: the waterline from water-level probes, less the body's lowest point
+        const YAML::Node levels = q["levels"];
+        if (!q.has("levels")) q.missing("levels", "the water_level probes whose mean is the waterline");
+        if (!levels.IsSequence() || levels.size() == 0)
+          fail(c, levels, q.path("levels"), "expected a list of water_level probe names, got " + show(levels));
+        for (std::size_t k = 0; k < levels.size(); ++k) {
+          const std::string lp = fmt::format("{}[{}]", q.path("levels"), k);
+          if (!levels[k].IsScalar()) fail(c, levels[k], lp, "expected a probe's name, got " + show(levels[k]));
+          const std::string name = levels[k].Scalar();
+          const auto probe = std::find_if(s.probes.begin(), s.probes.end(), [&](const Probe& pr) { return pr.name == name; });
+          if (probe == s.probes.end()) fail(c, levels[k], lp, fmt::format("no probe is named '{}'", name));
+          if (probe->kind != "water_level")
+            fail(c, levels[k], lp, fmt::format("the probe '{}' is a {} probe; a draft reads water_level probes", name,
+                                               probe->kind));
+          v.levels.push_back(name);
+        }
+      }
+    }
+    q.finish();
+    // the reference: a table or a formula
+    if (!m.has("reference")) m.missing("reference", "a mapping with file (a CSV table) or formula");
+    Map r(c, m["reference"], p + ".reference");
+    if (r.has("file") == r.has("formula"))
+      fail(c, r.node(), p + ".reference", "expected one of file (a CSV table) and formula (of t and g)");
+    if (r.has("formula")) {
+      v.formula = text(r, "formula", "");
+      try {
+        Expression(v.formula, {"t", "g"});
+      } catch (const ExpressionError& e) {
+        fail(c, r.node()["formula"], r.path("formula"),
+             fmt::format("{} at character {} of '{}'", e.what(), e.column, v.formula));
+      }
+    } else {
+      v.file = text(r, "file", "");
+      std::filesystem::path where(v.file);
+      if (where.is_relative()) where = std::filesystem::path(c.file).parent_path() / where;
+      v.file_path = where.lexically_normal().string();
+      v.time_column = text(r, "time", "");
+      if (v.time_column.empty()) r.missing("time", "the name of the table's time column");
+      v.value_column = text(r, "value", "");
+      if (v.value_column.empty()) r.missing("value", "the name of the table's value column");
+      v.time_scale = scale_number(r, "time_scale", "the factor from the time column to seconds", g);
+      v.value_scale = scale_number(r, "value_scale", "the factor from the value column to the quantity's unit", g);
+      try {
+        v.table = read_reference_table(v.file_path, v.time_column, v.value_column, v.time_scale, v.value_scale);
+      } catch (const std::runtime_error& e) {
+        fail(c, r.node()["file"], r.path("file"), e.what());
+      }
+    }
+    r.finish();
+    // the window and the tolerance
+    const YAML::Node w = m["window"];
+    const std::vector<double> window =
+        m.has("window") ? vector(c, w, p + ".window", 2, "the time window [from, to] (s)")
+                        : std::vector<double>{0.0, s.time.end};
+    v.from = window[0], v.to = window[1];
+    // a window past time.end is kept (a shortened run, --set time.end): the entry then fails, saying why
+    if (v.from < 0 || v.to <= v.from)
+      fail(c, m.has("window") ? w : m.node(), p + ".window",
+           fmt::format("expected [from, to] with 0 <= from < to (s), got [{}, {}]", v.from, v.to));
+    if (!v.table.empty()) {
+      const auto inside = std::count_if(v.table.begin(), v.table.end(),
+                                        [&](const auto& row) { return row[0] >= v.from && row[0] <= v.to; });
+      const auto [lo, hi] = std::minmax_element(v.table.begin(), v.table.end(),
+                                                [](const auto& a, const auto& b) { return a[0] < b[0]; });
+      if (inside == 0)
+        fail(c, m.has("window") ? w : m.node(), p + ".window",
+             fmt::format("no row of {} lies in the window [{}, {}] s (the table spans {:.6g} to {:.6g} s, scaled)",
+                         v.file, v.from, v.to, (*lo)[0], (*hi)[0]));
+    }
+    v.measure = choice(m, "error", {"rms", "max"}, "rms");
+    v.relative = boolean(m, "relative", true);
+    v.tolerance = number(m, "tolerance", v.relative ? "the largest error, relative to the reference's peak"
+                                                    : "the largest error, in the quantity's unit",
+                         positive);
+    m.finish();
+    s.validation.push_back(std::move(v));
+  }
 }
 
 // A point (a body's centre, a probe) must lie in the tank, its walls' faces included.
@@ -894,6 +924,8 @@ Scene parse(const YAML::Node& root, const Context& c) {
     top["damping_zones"];
   }
 
+  read_validation(c, top, s);
+
   // what a moving tank cannot carry yet
   if (s.tank.motion.kind != "none") {
     const YAML::Node motion = top.node()["tank"]["motion"];
@@ -1159,6 +1191,44 @@ std::string to_yaml(const Scene& s) {
       vec(z.end);
       e << YAML::Key << "rate" << YAML::Value << z.rate;
       e << YAML::EndMap;
+    }
+    e << YAML::EndSeq;
+  }
+  if (!s.validation.empty()) {
+    const char* axes[] = {"x", "y", "z"};
+    e << YAML::Key << "validation" << YAML::Value << YAML::BeginSeq;
+    for (const auto& v : s.validation) {
+      e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << v.name;
+      e << YAML::Key << "quantity" << YAML::Value << YAML::BeginMap;
+      if (v.quantity == "front") {
+        e << YAML::Key << "front" << YAML::Value << axes[v.axis];
+      } else if (v.quantity == "probe") {
+        e << YAML::Key << "probe" << YAML::Value << v.probe;
+        if (!v.component.empty()) e << YAML::Key << "component" << YAML::Value << v.component;
+      } else if (v.quantity == "body") {
+        e << YAML::Key << "body" << YAML::Value << v.body << YAML::Key << "value" << YAML::Value << v.value;
+        if (v.value == "position" || v.value == "velocity") e << YAML::Key << "component" << YAML::Value << axes[v.axis];
+        if (v.value == "angle" && s.dimension == 3) {
+          e << YAML::Key << "axis" << YAML::Value;
+          vec(v.angle_axis);
+        }
+      } else {
+        e << YAML::Key << "draft" << YAML::Value << v.body;
+        e << YAML::Key << "levels" << YAML::Value << YAML::Flow << v.levels;
+      }
+      e << YAML::EndMap << YAML::Key << "reference" << YAML::Value << YAML::BeginMap;
+      if (!v.formula.empty()) {
+        e << YAML::Key << "formula" << YAML::Value << v.formula;
+      } else {
+        e << YAML::Key << "file" << YAML::Value << v.file_path;  // where it was read: the YAML reads back anywhere
+        e << YAML::Key << "time" << YAML::Value << v.time_column << YAML::Key << "value" << YAML::Value << v.value_column;
+        e << YAML::Key << "time_scale" << YAML::Value << v.time_scale;
+        e << YAML::Key << "value_scale" << YAML::Value << v.value_scale;
+      }
+      e << YAML::EndMap << YAML::Key << "window" << YAML::Value;
+      vec({v.from, v.to});
+      e << YAML::Key << "error" << YAML::Value << v.measure << YAML::Key << "relative" << YAML::Value << v.relative;
+      e << YAML::Key << "tolerance" << YAML::Value << v.tolerance << YAML::EndMap;
     }
     e << YAML::EndSeq;
   }

@@ -83,6 +83,30 @@ struct BodySpec {
   } joint;
 };
 
+// A validation entry: a quantity the run extracts every step, compared over a time window with a
+// reference, a table or a formula of t; `flotsam run` reports the error and writes /validation/<name>
+// (src/validation.hpp, docs/scene-files.md).
+struct ValidationSpec {
+  std::string name;
+  std::string quantity;  // front | probe | body | draft
+  int axis = 0;          // front: the coordinate it reads; body: the component of `value` (x, y, z)
+  std::string probe;     // probe: its name
+  std::string component; // probe: a force's x | y | z | magnitude (empty for a scalar probe)
+  std::string body;      // body, draft: its name
+  std::string value;     // body: position | velocity | speed | angle
+  std::vector<double> angle_axis{0, 0, 1};  // body angle, 3D: about this axis (made unit)
+  std::vector<std::string> levels;          // draft: the water_level probes whose mean is the waterline
+  // the reference: a CSV table's two named columns, scaled to seconds and the quantity's unit, or a formula
+  std::string file, file_path, time_column, value_column;
+  double time_scale = 1, value_scale = 1;
+  std::vector<std::array<double, 2>> table;  // (t, value), scaled
+  std::string formula;                       // of t (s) and g (|gravity|, m/s^2)
+  double from = 0, to = 0;                   // the window (s)
+  std::string measure = "rms";               // rms | max: the error the tolerance bounds
+  bool relative = true;  // errors over the reference's largest magnitude in the window
+  double tolerance = 0;
+};
+
 struct Scene {
   std::string file;  // where it was read from
   std::string name;
@@ -157,6 +181,8 @@ struct Scene {
   // Fixed obstacles (piers, walls, buildings): a name, a shape, position, orientation, friction and
   // restitution; no mass, no motion (coupling "obstacle").
   std::vector<BodySpec> obstacles;
+
+  std::vector<ValidationSpec> validation;
 
   struct Output {
     std::string file;

@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <omp.h>
 
 #include <algorithm>
@@ -47,7 +48,9 @@ KernelType kernel_type(const std::string& name) {
 
 template <int Dim>
 Simulation<Dim>::Simulation(const Scene& scene)
-    : scene_(scene), kernel_(kernel_type(scene.fluid.kernel), scene.fluid.smoothing_ratio * scene.fluid.spacing) {
+    : scene_(scene),
+      kernel_(kernel_type(scene.fluid.kernel), scene.fluid.smoothing_ratio * scene.fluid.spacing),
+      validation_(scene_) {
   const double dx = scene.fluid.spacing;
   const double rho0 = scene.fluid.density;
   const Vec<Dim> g = to_vec<Dim>(scene.gravity);
@@ -152,6 +155,10 @@ Simulation<Dim>::Simulation(const Scene& scene)
     domain_hi_[d] = tank.origin[d] + tank.size[d] + (tank.wall[2 * d + 1] ? pad : open);
   }
   wall_top_ = tank.wall[2 * Dim - 1] ? std::numeric_limits<double>::quiet_NaN() : tank.origin[Dim - 1] + tank.size[Dim - 1];
+  for (int d = 0; d < Dim; ++d) {
+    interior_lo_[d] = tank.origin[d], interior_hi_[d] = tank.origin[d] + tank.size[d];
+    walled_[2 * d] = tank.wall[2 * d], walled_[2 * d + 1] = tank.wall[2 * d + 1];
+  }
 
   const double skin = scene.fluid.neighbour_skin * kernel_.h();
   const bool bullet = bodies_ && bodies_->has_bullet();
@@ -421,6 +428,12 @@ void Simulation<Dim>::add_common_stages() {
   if (!scene_.probes.empty())
     add_stage("probes", fmt::format("sample {} probe{} every step", scene_.probes.size(), scene_.probes.size() > 1 ? "s" : ""),
               [this] { sample_probes(); });
+  if (!validation_.empty())
+    add_stage("validation", validation_.size() > 1
+                                ? fmt::format("sample the quantities of {} validation entries over their windows",
+                                              validation_.size())
+                                : std::string("sample the quantity of the validation entry over its window"),
+              [this] { validation_.sample(time_, particles_, bodies_.get(), probe_values_); });
   add_stage("statistics_output", "per-step statistics; frames every output.every", [this] {
     if (!output_) return;
     const int its = isph_ ? isph_->last_solve().iterations : 0;
@@ -534,12 +547,54 @@ void Simulation<Dim>::check_health() {
   const auto spilled = [&](std::ptrdiff_t i, const Vec<Dim>& x) {
     return particles_.kind[i] == ParticleKind::water && x[Dim - 1] > wall_top_ && outside(x);
   };
-#pragma omp parallel for schedule(static) reduction(min : bad) reduction(+ : spills)
+  // Water more than a spacing behind a wall's surface (below its top) went through it.
+  const double dx = scene_.fluid.spacing;
+  const auto behind_wall = [&](const Vec<Dim>& x, int& side) {
+    if (!(x[Dim - 1] <= wall_top_) && !std::isnan(wall_top_)) return false;  // above an open tank's walls
+    for (int d = 0; d < Dim; ++d) {
+      side = walled_[2 * d] && x[d] < interior_lo_[d] - dx ? 2 * d : walled_[2 * d + 1] && x[d] > interior_hi_[d] + dx ? 2 * d + 1 : -1;
+      if (side >= 0) return true;
+    }
+    return false;
+  };
+  double fastest2 = 0;
+  std::ptrdiff_t behind = 0, first_behind = n;
+#pragma omp parallel for schedule(static) reduction(min : bad, first_behind) reduction(+ : spills, behind) \
+    reduction(max : fastest2)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Vec<Dim> x = moving ? frame.to_rest(particles_.position[i]) : particles_.position[i];
     const bool finite = x.allFinite() && particles_.velocity[i].allFinite() && std::isfinite(particles_.pressure[i]);
+    int side = 0;
     if (finite && spilled(i, x)) ++spills;
     else if (!finite || outside(x)) bad = std::min(bad, i);
+    else if (particles_.kind[i] == ParticleKind::water && behind_wall(x, side)) ++behind, first_behind = std::min(first_behind, i);
+    if (particles_.kind[i] == ParticleKind::water) fastest2 = std::max(fastest2, particles_.velocity[i].squaredNorm());
+  }
+  // Not a stop yet: the 3D flood leaks a few hundred particles through its floor (docs/stability.md).
+  // Counted, and the first one named in the run's summary.
+  if (behind > 0) {
+    if (through_walls_.most == 0) {
+      int side = 0;
+      const Vec<Dim> x = moving ? frame.to_rest(particles_.position[first_behind]) : particles_.position[first_behind];
+      behind_wall(x, side);
+      through_walls_.first_time = time_;
+      through_walls_.first_particle = particles_.id[first_behind];
+      through_walls_.first_wall = wall_names(Dim)[side];
+    }
+    through_walls_.most = std::max(through_walls_.most, static_cast<std::size_t>(behind));
+  }
+  // The step was planned for time.cfl h of motion at its fastest: water that moved more than h in it
+  // accelerated several-fold within one step, which a stable flow does not.
+  if (bad == n && std::sqrt(fastest2) * dt_ > kernel_.h()) {
+    std::ptrdiff_t fastest = 0;
+    for (std::ptrdiff_t i = 0; i < n; ++i)
+      if (particles_.kind[i] == ParticleKind::water && particles_.velocity[i].squaredNorm() == fastest2) fastest = i;
+    throw std::runtime_error(fmt::format(
+        "unstable at step {}, t = {:.6g} s: water particle {} moved {:.3g} h in one step (|u| = {:.4g} m/s, dt = {:.4g} s, "
+        "x = [{:.4g}] m), a CFL breach: the step was planned for {} h; try a smaller time.cfl or time.max_dt",
+        steps_, time_, particles_.id[fastest], std::sqrt(fastest2) * dt_ / kernel_.h(), std::sqrt(fastest2), dt_,
+        fmt::join(particles_.position[fastest].data(), particles_.position[fastest].data() + Dim, ", "),
+        scene_.fluid.model == "wcsph" ? "at most" : fmt::format("{}", scene_.time.cfl)));
   }
   if (spills > 0 && bad == n) {
     if (spilled_ == 0) first_spill_ = time_;
@@ -561,6 +616,7 @@ void Simulation<Dim>::check_health() {
   const bool finite = x.allFinite() && u.allFinite() && std::isfinite(particles_.pressure[bad]);
   // a body's or solid's particle names its body: a body thrown out of the tank says which one
   const ParticleKind kind = particles_.kind[bad];
+  const std::string cause = finite ? "left the domain" : "has a non-finite state";
   const std::string what =
       kind == ParticleKind::water ? "water particle"
       : kind == ParticleKind::wall ? "wall particle"
@@ -568,7 +624,7 @@ void Simulation<Dim>::check_health() {
   throw std::runtime_error(fmt::format(
       "unstable at step {}, t = {:.6g} s: {} {} {} (x = [{}] m, u = [{}] m/s, P = {:.4g} Pa); "
       "try a smaller time.cfl or time.max_dt",
-      steps_, time_, what, particles_.id[bad], finite ? "left the domain" : "has a non-finite state", xs, us,
+      steps_, time_, what, particles_.id[bad], cause, xs, us,
       particles_.pressure[bad]));
 }
 
@@ -593,12 +649,16 @@ void Simulation<Dim>::run(Output* output, const std::function<void(const RunProg
                           std::optional<double> until) {
   output_ = output;
   run_start_ = omp_get_wtime() - wall_;
+  const bool start = steps_ == 0;
   if (output_ && output_->frames() == 0) {
     if (!probe_points_.empty()) sample_probes();
     if (bodies_) record_bodies();
     output_->write_frame(time_, particles_);
     next_frame_ = scene_.output.every;
+  } else if (start && !probe_points_.empty() && !validation_.empty()) {
+    sample_probes();
   }
+  if (start && !validation_.empty()) validation_.sample(time_, particles_, bodies_.get(), probe_values_);
   const double end = until ? std::min(*until, scene_.time.end) : scene_.time.end;
   double last_report = -1;
   try {

@@ -1,6 +1,7 @@
 // A simulation assembled from a scene: particles, the fluid model, and the stages of its step.
 // One clock (`time`) for the whole run.
 #pragma once
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -15,6 +16,7 @@
 #include "scene.hpp"
 #include "stage.hpp"
 #include "tank_motion.hpp"
+#include "validation.hpp"
 
 namespace flotsam {
 
@@ -56,9 +58,18 @@ class Simulation {
   // water particles that left the tank over its walls' top, and when the first did (-1: none)
   std::size_t spilled() const { return spilled_; }
   double first_spill() const { return first_spill_; }
+  // Water found more than a spacing behind a wall's surface (below its top): the most at once, and the first.
+  struct ThroughWalls {
+    std::size_t most = 0;
+    double first_time = 0;
+    std::uint64_t first_particle = 0;
+    std::string first_wall;
+  };
+  const ThroughWalls& through_walls() const { return through_walls_; }
   double wall_time() const { return wall_; }
   double smoothing_length() const { return kernel_.h(); }
   const std::vector<double>& probe_values() const { return probe_values_; }  // as last sampled
+  const Validation<Dim>& validation() const { return validation_; }  // the scene's validation entries
 
   // Declares in `out` what this run will record beside the frames: probes, bodies, coupling statistics.
   void declare_output(Output& out) const;
@@ -103,14 +114,18 @@ class Simulation {
   // force and contact probes: the obstacle's index among the bodies, and the body's (-1: all bodies)
   std::vector<int> probe_obstacle_, probe_body_;
   std::vector<double> probe_values_;  // every probe's columns, in order: 1 for a scalar, 3 for a force
+  Validation<Dim> validation_;
   std::vector<std::uint32_t> probe_scratch_;
   std::vector<Output::BodyRow> body_rows_;
   Vec<Dim> up_ = Vec<Dim>::Zero();  // against gravity
   Vec<Dim> domain_lo_, domain_hi_;
   // Water thrown over a wall's top leaves the tank: removed (check_health), counted here. NaN: a closed top.
   double wall_top_ = 0;
+  Vec<Dim> interior_lo_ = Vec<Dim>::Zero(), interior_hi_ = Vec<Dim>::Zero();  // the tank's inner faces
+  std::array<bool, 2 * Dim> walled_{};  // which sides have walls (wall_names order)
   std::size_t spilled_ = 0;
   double first_spill_ = -1;
+  ThroughWalls through_walls_;
   Stages stages_;
   bool measure_energy_ = false;
   Output* output_ = nullptr;

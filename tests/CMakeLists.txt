@@ -4,8 +4,10 @@ add_executable(flotsam_tests main.cpp test_operators.cpp test_neighbours.cpp tes
   test_scene_errors.cpp test_hydrostatic.cpp test_dam_break.cpp test_output.cpp test_wcsph.cpp test_buchner.cpp test_bodies.cpp
   test_meshes.cpp test_damping.cpp test_eddy_viscosity.cpp test_passive_solid.cpp test_tank_motion.cpp test_joints.cpp
   test_absorber.cpp test_obstacles.cpp test_symmetric_product.cpp test_quasi_newton.cpp
-  test_coarse_cholesky.cpp)
-target_compile_definitions(flotsam_tests PRIVATE FLOTSAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLOTSAM_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  test_coarse_cholesky.cpp test_validation.cpp test_study.cpp test_health.cpp)
+target_compile_definitions(flotsam_tests PRIVATE FLOTSAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLOTSAM_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
+  FLOTSAM_PROGRAM="$<TARGET_FILE:flotsam>")
+add_dependencies(flotsam_tests flotsam)  # the study tests run the program itself
 target_link_libraries(flotsam_tests PRIVATE flotsam_app bullet_dep Catch2::Catch2 flotsam_warnings)
 catch_discover_tests(flotsam_tests PROPERTIES ENVIRONMENT "OMP_WAIT_POLICY=passive")
 
@@ -16,6 +18,18 @@ foreach(scene ${scene_files})
   get_filename_component(scene_name ${scene} NAME_WE)
   add_test(NAME check_scene_${scene_name} COMMAND flotsam check ${scene})
 endforeach()
+# Every shipped study and every combination of its grid passes `flotsam study --check`.
+file(GLOB study_files ${PROJECT_SOURCE_DIR}/scenes/studies/*.yaml)
+foreach(study ${study_files})
+  get_filename_component(study_name ${study} NAME_WE)
+  add_test(NAME check_study_${study_name} COMMAND flotsam study --check ${study})
+endforeach()
+# A finished run whose validation entry is above its tolerance says so and exits with status 4.
+set(failing_release run ${PROJECT_SOURCE_DIR}/scenes/release_2d.yaml --threads 1 --set validation.0.tolerance=0.001)
+add_test(NAME run_reports_a_failed_validation COMMAND flotsam ${failing_release} -o ${CMAKE_CURRENT_BINARY_DIR}/release_failed_1.h5)
+set_tests_properties(run_reports_a_failed_validation PROPERTIES PASS_REGULAR_EXPRESSION "velocity .* above 0.1 %: FAILED")
+string(REPLACE ";" " " failing_release_args "${failing_release}")
+add_test(NAME run_exits_4_on_a_failed_validation COMMAND sh -c "\"$<TARGET_FILE:flotsam>\" ${failing_release_args} -o ${CMAKE_CURRENT_BINARY_DIR}/release_failed_2.h5 > /dev/null; test $? -eq 4")
 add_test(NAME check_rejects_bad_scene COMMAND flotsam check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scene.yaml)
 set_tests_properties(check_rejects_bad_scene PROPERTIES WILL_FAIL TRUE)
 add_test(NAME check_names_line_of_bad_key COMMAND flotsam check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scene.yaml)

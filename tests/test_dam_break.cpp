@@ -79,6 +79,20 @@ void check_front_against_martin_moyce(const std::vector<std::string>& overrides)
   INFO("front celerity dZ/dT over 1.5 <= T <= 3: experiment " << c_exp << ", flotsam " << c_sim);
   CHECK(c_sim == Approx(c_exp).epsilon(0.10));
   CHECK(sim.water_volume() == Approx(v0).epsilon(0.02));
+  // The scene's validation entry, sampled every step, against this test's own reading every millisecond:
+  // the RMS of Z_sim - Z_exp over 0.5 <= T <= 3 over the largest Z_exp there.
+  double sum2 = 0, peak = 0;
+  int points = 0;
+  for (std::size_t k = 0; k < ref.T.size(); ++k)
+    if (ref.T[k] >= 0.5 && ref.T[k] <= 3.0) {
+      const double d = interpolate(T, Z, ref.T[k]) - ref.Z[k];
+      sum2 += d * d, peak = std::max(peak, ref.Z[k]), ++points;
+    }
+  const auto results = sim.validation().results();
+  REQUIRE(results.size() == 1);
+  CHECK(results[0].points == static_cast<std::size_t>(points));
+  CHECK(results[0].rms == Approx(std::sqrt(sum2 / points) / peak).epsilon(0.02));
+  CHECK(results[0].passed);
 }
 }  // namespace
 
