@@ -20,6 +20,13 @@ namespace {
 template <int Dim>
 void print_plan(const Simulation<Dim>& sim) {
   const auto& p = sim.particles();
+  const auto& scene_size = sim.scene().tank.size;
+  bool rounded = false;
+  for (int d = 0; d < Dim; ++d) rounded = rounded || std::abs(sim.tank_size()[d] - scene_size[d]) > 1e-9 * scene_size[d];
+  if (rounded)
+    fmt::print("tank: [{:.6g}] m, the scene's [{:.6g}] m rounded to whole spacings of {:.6g} m\n",
+               fmt::join(sim.tank_size().data(), sim.tank_size().data() + Dim, ", "), fmt::join(scene_size, ", "),
+               sim.scene().fluid.spacing);
   fmt::print("particles: {} water, {} wall, {} body, {} solid ({} in all); h = {:.6g} m\n", p.count(ParticleKind::water),
              p.count(ParticleKind::wall), p.count(ParticleKind::body), p.count(ParticleKind::solid), p.size(),
              sim.smoothing_length());

@@ -58,7 +58,12 @@ Simulation<Dim>::Simulation(const Scene& scene)
 
   Tank<Dim> tank;
   tank.origin = to_vec<Dim>(scene.tank.origin);
-  tank.size = to_vec<Dim>(scene.tank.size);
+  // The tank holds a whole number of spacings along each axis (the nearest to the scene's size): the
+  // walls' lattice then continues the water's, with no wider seam along a wall's edge for water to slip
+  // into (the 3D flood's 1 m at 0.014 m leaked along the floor's edge: docs/stability.md).
+  for (int d = 0; d < Dim; ++d)
+    tank.size[d] = std::max(1.0, std::round(scene.tank.size[d] / dx)) * dx;
+  lattice_size_ = tank.size;
   const auto& names = wall_names(Dim);
   for (int w = 0; w < 2 * Dim; ++w)
     tank.wall[w] = std::find(scene.tank.walls.begin(), scene.tank.walls.end(), names[w]) != scene.tank.walls.end();
@@ -570,7 +575,8 @@ void Simulation<Dim>::check_health() {
     else if (particles_.kind[i] == ParticleKind::water && behind_wall(x, side)) ++behind, first_behind = std::min(first_behind, i);
     if (particles_.kind[i] == ParticleKind::water) fastest2 = std::max(fastest2, particles_.velocity[i].squaredNorm());
   }
-  // Not a stop yet: the 3D flood leaks a few hundred particles through its floor (docs/stability.md).
+  // Not a stop yet: the 3D flood leaked through its floor's seams until the tank was built to whole
+  // spacings; a stop once a whole run shows none (docs/stability.md).
   // Counted, and the first one named in the run's summary.
   if (behind > 0) {
     if (through_walls_.most == 0) {

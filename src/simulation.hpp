@@ -69,6 +69,8 @@ class Simulation {
   double wall_time() const { return wall_; }
   double smoothing_length() const { return kernel_.h(); }
   const std::vector<double>& probe_values() const { return probe_values_; }  // as last sampled
+  // The tank's size as built: the scene's, rounded to whole spacings
+  const Vec<Dim>& tank_size() const { return lattice_size_; }
   const Validation<Dim>& validation() const { return validation_; }  // the scene's validation entries
 
   // Declares in `out` what this run will record beside the frames: probes, bodies, coupling statistics.
@@ -118,6 +120,7 @@ class Simulation {
   std::vector<std::uint32_t> probe_scratch_;
   std::vector<Output::BodyRow> body_rows_;
   Vec<Dim> up_ = Vec<Dim>::Zero();  // against gravity
+  Vec<Dim> lattice_size_ = Vec<Dim>::Zero();
   Vec<Dim> domain_lo_, domain_hi_;
   // Water thrown over a wall's top leaves the tank: removed (check_health), counted here. NaN: a closed top.
   double wall_top_ = 0;
