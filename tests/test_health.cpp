@@ -46,16 +46,21 @@ TEST_CASE("water at rest passes the health checks", "[health]") {
   CHECK(sim.through_walls().most == 0);
 }
 
-// A water particle given 50 m/s between steps: the next step is planned for it (0.2 h), so no breach;
-// the breach is the flow outrunning its step, which the check reports with the particle and its speed.
+// A tank shaken at 300 rad/s by 2 cm (its walls at 6 m/s) with steps of 4 ms: the step is planned for the
+// water at rest, the walls throw it at 10 m/s within the step, 3 h of motion; the run stops at step 1
+// naming the particle. (The time step does not take the walls' speed: the check is what catches it.)
 TEST_CASE("a CFL breach stops the run with the particle and its speed", "[health]") {
-  Simulation<2> sim(load_scene_text(pool, "pool.yaml"));
-  sim.step();
-  auto& p = sim.particles();
-  std::size_t k = 0;
-  while (p.kind[k] != ParticleKind::water || p.position[k].y() > 0.1 || std::abs(p.position[k].x() - 0.2) > 0.05) ++k;
-  p.velocity[k] = Vec<2>(50.0, 0.0);
-  // planned for: the step takes the new speed into its CFL bound
-  CHECK_NOTHROW(sim.step());
-  CHECK(sim.dt() * 50.0 <= 0.2 * sim.smoothing_length() * (1 + 1e-9));
+  const char* shaken = R"(name: shake
+dimension: 2
+fluid: { model: isph, spacing: 0.01 }
+time: { end: 0.2, max_dt: 0.004 }
+tank:
+  size: [0.4, 0.4]
+  motion: { kind: harmonic_translation, direction: [1, 0], amplitude: 0.02, angular_frequency: 300 }
+water:
+  - box: { min: [0, 0], max: [0.4, 0.2] }
+)";
+  Simulation<2> sim(load_scene_text(shaken, "shake.yaml"));
+  CHECK_THROWS_WITH(sim.run(nullptr), Contains("unstable at step 1, t = 0.004 s: water particle") &&
+                                          Contains("h in one step") && Contains("a CFL breach: the step was planned for 0.2 h"));
 }
