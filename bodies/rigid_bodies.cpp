@@ -372,6 +372,8 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
     body.contact_force = body.mass * (body.acceleration - gravity_) - body.force;
     body.angular_acceleration = (body.state.angular_velocity - previous_[b].angular_velocity) / dt;
     body.contact_torque = world_inertia(body) * body.angular_acceleration - fluid_torque(body) - body.joint_torque;
+    contact_work_ += 0.5 * dt * (body.contact_force.dot(body.state.velocity + previous_[b].velocity) +
+                                 body.contact_torque.dot(body.state.angular_velocity + previous_[b].angular_velocity));
     // The next step's pressure solve sees the body with the contacts it is expected to keep, not with
     // the impulse of an impact: that stopped the body within this step, and carried into the next one
     // as an acceleration of the wall it pushed the water off the body (a circle landing at 0.6 m/s was
@@ -459,6 +461,24 @@ void RigidBodies<Dim>::move_passive_solids(Particles<Dim>& p, double dt) {
     body.state.angular_velocity = omega_at(body.state.orientation);
   }
   place_particles(p);
+}
+
+template <int Dim>
+double RigidBodies<Dim>::energy(std::size_t b) const {
+  const auto& body = bodies_[b];
+  if (body.input.obstacle) return 0.0;
+  const RigidState& s = body.state;
+  // rotation about the centre of mass, in the body frame; a passive solid's inertia is its particles'
+  const Vec3 w = s.orientation.conjugate() * s.angular_velocity;
+  const double rotation =
+      body.passive ? w.dot(body.particle_inertia * w) * body.mass / static_cast<double>(std::max<std::size_t>(body.particles, 1))
+                   : w.dot(body.inertia.cwiseProduct(w));
+  double spring = 0;
+  if (body.input.hinge) {
+    const double angle = 2 * std::atan2(s.orientation.vec().dot(body.input.hinge_axis), s.orientation.w());
+    spring = 0.5 * body.input.hinge_stiffness * angle * angle;
+  }
+  return 0.5 * body.mass * s.velocity.squaredNorm() + 0.5 * rotation - body.mass * gravity_.dot(s.position) + spring;
 }
 
 template <int Dim>

@@ -117,6 +117,13 @@ class RigidBodies {
   double restore_best(Particles<Dim>& p);
 
   const std::vector<RigidBody<Dim>>& bodies() const { return bodies_; }
+  // Mechanical energy of body b (J; 2D: of its depth): kinetic, of translation and rotation, gravity's
+  // potential -m g . x, and its hinge spring's; 0 for an obstacle.
+  double energy(std::size_t b) const;
+  // The work the contacts did on all the Bullet bodies since the start (J; 2D: of the depth), from each
+  // step's contact force and torque at the step's mean velocities. Contacts between bodies and with fixed
+  // walls only take energy: a positive total is the contact solver's (a moving tank's walls do work).
+  double contact_work() const { return contact_work_; }
 
  private:
   std::vector<RigidBody<Dim>> bodies_;
@@ -134,6 +141,7 @@ class RigidBodies {
   // next trial
   Eigen::VectorXd trial_, residual_, best_trial_, weight_, x_tilde_, next_trial_;
   InterfaceQuasiNewton quasi_newton_;
+  double contact_work_ = 0;
   double best_residual_ = 0;
   int iteration_ = 0;
   std::size_t worst_ = 0;

@@ -54,7 +54,7 @@ void Isph<Dim>::eddy_viscosity() {
 template <int Dim>
 double Isph<Dim>::stable_time_step() const {
   // the explicit viscous term's limit holds for the largest eddy viscosity as for the water's own
-  return isph_time_step(par_.time_step, kernel_.h(), max_water_speed(p_), par_.nu + largest_nu_t_,
+  return isph_time_step(par_.time_step, kernel_.h(), max_particle_speed(p_), par_.nu + largest_nu_t_,
                         par_.gravity.norm());
 }
 

@@ -264,4 +264,16 @@ double max_water_speed(const Particles<Dim>& p) {
   return std::sqrt(m);
 }
 
+// Largest speed of any particle: the water's, a body's, or a moving tank's walls'. The CFL condition
+// takes it: a body or a wall that moves further in a step than the step was planned for runs into water
+// that did not see it coming (a body entering at 10 m/s, a tank's jolt).
+template <int Dim>
+double max_particle_speed(const Particles<Dim>& p) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  double m = 0;
+#pragma omp parallel for schedule(static) reduction(max : m)
+  for (std::ptrdiff_t i = 0; i < n; ++i) m = std::max(m, p.velocity[i].squaredNorm());
+  return std::sqrt(m);
+}
+
 }  // namespace flotsam

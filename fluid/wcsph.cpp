@@ -61,7 +61,7 @@ double Wcsph<Dim>::stable_time_step() const {
   for (std::ptrdiff_t i = 0; i < n; ++i)
     if (p_.kind[i] == ParticleKind::water) rho_max = std::max(rho_max, p_.density[i]);
   const double h = kernel_.h();
-  const double signal = par_.eos.sound_speed(rho_max) + max_water_speed(p_) + 2 * par_.zeta * par_.nu / h;
+  const double signal = par_.eos.sound_speed(rho_max) + max_particle_speed(p_) + 2 * par_.zeta * par_.nu / h;
   double dt = std::min(par_.max_dt, par_.cfl * 0.5 * h / signal);
   const double a = std::max(max_acceleration_, par_.gravity.norm());
   if (a > 0) dt = std::min(dt, 0.25 * std::sqrt(h / a));

@@ -114,6 +114,13 @@ int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
     fmt::print("through walls: water was found more than a spacing behind a wall's surface, {} particles at most at "
                "once; the first, particle {}, at t = {:.6g} s behind the {} wall (docs/stability.md)\n",
                w.most, w.first_particle, w.first_time, w.first_wall);
+  if (const double gain = sim.energy_gain(); !std::isnan(gain))
+    fmt::print("energy: the water's and bodies' mechanical energy rose at most {:.3g} % above its start (of what they "
+               "held above the floor; a run stops at {:.3g} %)\n",
+               100 * gain, 100 * scene.health.energy_gain);
+  if (const auto* b = sim.bodies(); b && b->has_bullet())
+    fmt::print("contacts: the bodies' contacts did {:+.4g} J of work over the run{}\n", b->contact_work(),
+               Dim == 2 ? " (of the depth)" : "");
   if (const auto& c = sim.coupling_shortfall(); c.steps > 0)
     fmt::print("strong coupling: {} of {} steps reached coupling_iterations ({}) above the tolerance and went on with "
                "their best iterate; the largest residual {:.3g} m/s^2, body '{}' at t = {:.6g} s (/stats/coupling_residual)\n",

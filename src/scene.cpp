@@ -599,10 +599,10 @@ Scene parse(const YAML::Node& root, const Context& c) {
     auto& p = s.fluid.wcsph;
     p.sound_speed = number(w, "sound_speed", "the reference speed of sound c0 (m/s)", positive, 0.0);
     p.artificial_viscosity =
-        number(w, "artificial_viscosity", "Monaghan's artificial viscosity alpha", {0.0, 1.0}, 0.0);
-    p.density_diffusion = choice(w, "density_diffusion", {"none", "molteni_colagrossi", "antuono"}, "none");
+        number(w, "artificial_viscosity", "Monaghan's artificial viscosity alpha", {0.0, 1.0}, p.artificial_viscosity);
+    p.density_diffusion = choice(w, "density_diffusion", {"none", "molteni_colagrossi", "antuono"}, p.density_diffusion);
     p.diffusion_coefficient = number(w, "diffusion_coefficient", "the density diffusion delta", {0.0, 1.0}, 0.1);
-    p.cfl = number(w, "cfl", "the factor on the acoustic time step", {0.0, 1.0, true, false}, 0.4);
+    p.cfl = number(w, "cfl", "the factor on the acoustic time step (above 1: beyond eq. (16)'s limit)", {0.0, 2.0, true, false}, 0.4);
     w.finish();
   } else {
     fluid["wcsph"];
@@ -616,7 +616,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
   if (!top.has("time")) top.missing("time", "a mapping with end, ...");
   Map time(c, top["time"], "time");
   s.time.end = number(time, "end", "the end time (s)", positive);
-  s.time.cfl = number(time, "cfl", "the CFL number", {0.0, 1.0, true, false}, 0.2);
+  s.time.cfl = number(time, "cfl", "the CFL number (above 1: beyond the advective limit)", {0.0, 2.0, true, false}, 0.2);
   s.time.max_dt = number(time, "max_dt", "the largest time step (s)", positive, 1e-3);
   time.finish();
 
@@ -825,7 +825,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
   }
 
   // The reference speed of sound: ten times the largest speed expected, that of a fall through the
-  // water's height, sqrt(2 |g| H) (seed 001; the density then varies by about 1 %).
+  // water's height, sqrt(2 |g| H) (seed 001; the density then varies by about 1 %), or a body's at the start.
   if (s.fluid.wcsph.sound_speed == 0) {
     double g2 = 0;
     for (double v : s.gravity) g2 += v * v;
@@ -847,8 +847,15 @@ Scene parse(const YAML::Node& root, const Context& c) {
       lo = std::min(lo, a), hi = std::max(hi, z);
     }
     const double H = std::max({hi - lo, container_height, s.fluid.spacing});
-    // without gravity there is no default; only a WCSPH run needs one (ISPH keeps 0, unused)
-    if (g > 0) s.fluid.wcsph.sound_speed = 10 * std::sqrt(2 * g * H);
+    // a body thrown in faster than that sets the speed (the 10 m/s impact of scenes/stability/)
+    double fastest = g > 0 ? std::sqrt(2 * g * H) : 0.0;
+    for (const auto& body : s.bodies) {
+      double v2 = 0;
+      for (double v : body.velocity) v2 += v * v;
+      fastest = std::max(fastest, std::sqrt(v2));
+    }
+    // without gravity or a moving body there is no default; only a WCSPH run needs one (ISPH keeps 0, unused)
+    if (fastest > 0) s.fluid.wcsph.sound_speed = 10 * fastest;
     else if (s.fluid.model == "wcsph")
       fail(c, top.node(), "fluid.wcsph.sound_speed", "no gravity to set a default from: give the sound speed (m/s)");
   }
@@ -933,6 +940,18 @@ Scene parse(const YAML::Node& root, const Context& c) {
       fail(c, motion, "tank.motion", "damping zones stand still in space; a moving tank cannot have them yet");
     if (!s.obstacles.empty())
       fail(c, motion, "tank.motion", "obstacles stand still in space; a moving tank cannot have them yet");
+  }
+
+  // health checks
+  if (top.has("health")) {
+    Map h(c, top["health"], "health");
+    s.health.energy_gain = number(h, "energy_gain",
+                                  "the largest rise of the water's and bodies' energy, a fraction of what they held "
+                                  "above the floor at the start",
+                                  {0.0, 10.0, true, false}, s.health.energy_gain);
+    h.finish();
+  } else {
+    top["health"];
   }
 
   // output
@@ -1232,6 +1251,9 @@ std::string to_yaml(const Scene& s) {
     }
     e << YAML::EndSeq;
   }
+  e << YAML::Key << "health" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "energy_gain" << YAML::Value << s.health.energy_gain;
+  e << YAML::EndMap;
   e << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "file" << YAML::Value << s.output.file;
   e << YAML::Key << "every" << YAML::Value << s.output.every;

@@ -135,7 +135,8 @@ struct Scene {
     struct Wcsph {
       double sound_speed = 0;           // c0, m/s; resolved to 10 sqrt(2 |g| H) when not given
       double artificial_viscosity = 0;  // Monaghan's alpha; 0: off
-      std::string density_diffusion = "none";  // none | molteni_colagrossi | antuono
+      // none | molteni_colagrossi | antuono; without any, a dam break gained energy (docs/stability.md)
+      std::string density_diffusion = "antuono";
       double diffusion_coefficient = 0.1;      // delta
       double cfl = 0.4;                        // factor on seed 001 eq. (16), the acoustic limit
     } wcsph;
@@ -183,6 +184,11 @@ struct Scene {
   std::vector<BodySpec> obstacles;
 
   std::vector<ValidationSpec> validation;
+
+  // What a run's health checks allow (docs/stability.md).
+  struct Health {
+    double energy_gain = 0.05;  // the largest rise of a fixed tank's energy, of what it held above the floor
+  } health;
 
   struct Output {
     std::string file;

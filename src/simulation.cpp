@@ -212,6 +212,29 @@ Simulation<Dim>::Simulation(const Scene& scene)
     isph_->neighbour_search();
     isph_->density_and_free_surface();
   }
+  // The energy watch: what the water and bodies hold at the start, and above the tank's floor (its
+  // corner lowest in gravity), the scale of a gain. A moving tank's walls do work: not watched.
+  if (tank_motion_.moves()) {
+    energy_gain_ = std::numeric_limits<double>::quiet_NaN();
+  } else {
+    water_energy_start_ = (kinetic_energy() + potential_energy()) * (Dim == 2 ? scene.depth : 1.0);
+    energy_start_ = mechanical_energy();
+    double mass = particles_.mass * (Dim == 2 ? scene.depth : 1.0) *
+                  static_cast<double>(std::count(particles_.kind.begin(), particles_.kind.end(), ParticleKind::water));
+    if (bodies_)
+      for (std::size_t b = 0; b < bodies_->bodies().size(); ++b) {
+        body_energy_start_.push_back(bodies_->energy(b));
+        if (!bodies_->bodies()[b].input.obstacle) mass += bodies_->bodies()[b].mass;
+      }
+    double floor = std::numeric_limits<double>::infinity();
+    for (int corner = 0; corner < (1 << Dim); ++corner) {
+      Vec<Dim> c = tank.origin;
+      for (int d = 0; d < Dim; ++d)
+        if (corner & (1 << d)) c[d] += lattice_size_[d];
+      floor = std::min(floor, -g.dot(c));
+    }
+    energy_scale_ = energy_start_ - mass * floor;
+  }
   std::size_t columns = 0;
   for (const auto& probe : scene.probes) {
     const bool force = probe.reads_force();
@@ -589,9 +612,10 @@ void Simulation<Dim>::check_health() {
     }
     through_walls_.most = std::max(through_walls_.most, static_cast<std::size_t>(behind));
   }
-  // The step was planned for time.cfl h of motion at its fastest: water that moved more than h in it
-  // accelerated several-fold within one step, which a stable flow does not.
-  if (bad == n && std::sqrt(fastest2) * dt_ > kernel_.h()) {
+  // The step was planned for time.cfl h of motion at its fastest: water that moved more than h in it,
+  // and more than twice the plan, accelerated several-fold within one step, which a stable flow does not.
+  const double planned = scene_.fluid.model == "wcsph" ? 0.5 * scene_.fluid.wcsph.cfl : scene_.time.cfl;
+  if (bad == n && std::sqrt(fastest2) * dt_ > std::max(1.0, 2 * planned) * kernel_.h()) {
     std::ptrdiff_t fastest = 0;
     for (std::ptrdiff_t i = 0; i < n; ++i)
       if (particles_.kind[i] == ParticleKind::water && particles_.velocity[i].squaredNorm() == fastest2) fastest = i;
@@ -609,9 +633,10 @@ void Simulation<Dim>::check_health() {
       const Vec<Dim> x = moving ? frame.to_rest(particles_.position[i]) : particles_.position[i];
       return spilled(static_cast<std::ptrdiff_t>(i), x);
     });
+    watch_energy();
     return;  // the neighbour list and every per-particle array follow the new count at their next use
   }
-  if (bad == n) return;
+  if (bad == n) return watch_energy();
   const auto& x = particles_.position[bad];
   const auto& u = particles_.velocity[bad];
   std::string xs, us;
@@ -632,6 +657,45 @@ void Simulation<Dim>::check_health() {
       "try a smaller time.cfl or time.max_dt",
       steps_, time_, what, particles_.id[bad], cause, xs, us,
       particles_.pressure[bad]));
+}
+
+template <int Dim>
+void Simulation<Dim>::watch_energy() {
+  if (std::isnan(energy_gain_) || !(energy_scale_ > 0)) return;
+  const double gain = (mechanical_energy() - energy_start_) / energy_scale_;
+  energy_gain_ = std::max(energy_gain_, gain);
+  // Viscosity, the projection, absorbers and contacts only take energy; the shifting's and the
+  // projection's density corrections move it by a fraction of a percent (docs/stability.md).
+  const double limit = scene_.health.energy_gain;
+  if (bodies_ && bodies_->contact_work() > limit * energy_scale_)
+    throw std::runtime_error(fmt::format(
+        "unstable at step {}, t = {:.6g} s: the bodies' contacts did {:.4g} J of work on them, {:.3g} % of the {:.4g} J "
+        "the water and bodies started with above the floor; contacts with fixed walls and between bodies only take "
+        "energy (Bullet's contact solver pushed bodies apart); try a smaller time.max_dt (health.energy_gain is the limit)",
+        steps_, time_, bodies_->contact_work(), 100 * bodies_->contact_work() / energy_scale_, energy_scale_));
+  if (!(gain > limit)) return;
+  const double water = (kinetic_energy() + potential_energy()) * (Dim == 2 ? scene_.depth : 1.0) - water_energy_start_;
+  std::string culprit = fmt::format("the water gained {:.4g} J", water);
+  if (bodies_) {
+    std::size_t worst = 0;
+    double most = -std::numeric_limits<double>::infinity();
+    for (std::size_t b = 0; b < body_energy_start_.size(); ++b)
+      if (const double e = bodies_->energy(b) - body_energy_start_[b]; e > most) most = e, worst = b;
+    culprit += fmt::format(", body '{}' the most of the bodies, {:.4g} J", bodies_->bodies()[worst].input.name, most);
+  }
+  throw std::runtime_error(fmt::format(
+      "unstable at step {}, t = {:.6g} s: the water's and bodies' energy grew by {:.3g} % of the {:.4g} J they "
+      "started with above the floor, in a tank with no source of energy ({}); try coupling: bullet (strong) "
+      "for a light body, a smaller time.cfl or time.max_dt (health.energy_gain is the limit)",
+      steps_, time_, 100 * gain, energy_scale_, culprit));
+}
+
+template <int Dim>
+double Simulation<Dim>::mechanical_energy() const {
+  double e = (kinetic_energy() + potential_energy()) * (Dim == 2 ? scene_.depth : 1.0);
+  if (bodies_)
+    for (std::size_t b = 0; b < bodies_->bodies().size(); ++b) e += bodies_->energy(b);
+  return e;
 }
 
 template <int Dim>

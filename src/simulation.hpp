@@ -66,6 +66,11 @@ class Simulation {
     std::string first_wall;
   };
   const ThroughWalls& through_walls() const { return through_walls_; }
+  // The water's and bodies' mechanical energy: its largest rise above the start over the run, as a
+  // fraction of the energy they started with above the tank's floor (NaN: not watched, the tank moves);
+  // a run whose gain passes the scene's health.energy_gain stops, as one whose bodies' contacts do
+  // that much work (RigidBodies::contact_work).
+  double energy_gain() const { return energy_gain_; }
   double wall_time() const { return wall_; }
   double smoothing_length() const { return kernel_.h(); }
   const std::vector<double>& probe_values() const { return probe_values_; }  // as last sampled
@@ -86,6 +91,8 @@ class Simulation {
   double water_volume() const;
   double kinetic_energy() const;
   double potential_energy() const;  // of the water in gravity, -sum m g . x
+  // The water's kinetic and potential energy and the bodies' (RigidBodies::energy), J (2D: of the depth)
+  double mechanical_energy() const;
   // Energy budget: each stage's change of the water's kinetic and potential energy (Stage::kinetic,
   // Stage::potential), to find where a run gains energy it should not. Costs two passes per stage.
   void measure_energy(bool on) { measure_energy_ = on; }
@@ -101,6 +108,7 @@ class Simulation {
   void add_body_stages(const Fluid& f, const std::string& wrench_what);  // wrench, Bullet, placement
   void add_stage(std::string name, std::string what, std::function<void()> run);
   void check_health();
+  void watch_energy();  // check_health's: a closed tank's energy has no source (docs/stability.md)
   void sample_probes();
   void record_bodies();
 
@@ -129,6 +137,9 @@ class Simulation {
   std::size_t spilled_ = 0;
   double first_spill_ = -1;
   ThroughWalls through_walls_;
+  // the energy watch: the start, the scale of a gain (energy above the floor), the largest gain
+  double energy_start_ = 0, energy_scale_ = 0, energy_gain_ = 0, water_energy_start_ = 0;
+  std::vector<double> body_energy_start_;
   Stages stages_;
   bool measure_energy_ = false;
   Output* output_ = nullptr;

@@ -26,8 +26,10 @@ std::string string_attribute(const H5::H5Object& o, const std::string& name) {
 // Runs a 2D ISPH simulation to its end with its output (probes and bodies declared) in `path`,
 // closed when this returns.
 // A file of this name in the tests' output directory (made if missing).
+// A directory of its own per file: ctest runs the cases as parallel processes, and one case removing a
+// shared directory took another's file with it.
 std::string output_file(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / "flotsam_test_output";
+  const auto dir = std::filesystem::temp_directory_path() / ("flotsam_test_output_" + name);
   std::filesystem::create_directories(dir);
   return (dir / name).string();
 }
@@ -90,7 +92,7 @@ TEST_CASE("HDF5 output layout and XDMF sidecar", "[output]") {
     CHECK(n == steps);
   }
   // every DataItem of the XDMF names an existing dataset with the declared dimensions
-  std::ifstream x(output_file("run.xdmf"));
+  std::ifstream x(std::filesystem::path(path).replace_extension(".xdmf"));
   REQUIRE(x);
   std::stringstream ss;
   ss << x.rdbuf();
@@ -277,7 +279,7 @@ output: { every: 0.1, fields: [position, kind] }
   const std::string last = fmt::format("{:06d}", frames.getNumObjs() - 1);
   frames.openGroup(last).openDataSet("kind").getSpace().getSimpleExtentDims(&last_n);
   CHECK(first_n - last_n == spilled);
-  std::ifstream x(output_file("spill.xdmf"));
+  std::ifstream x(std::filesystem::path(path).replace_extension(".xdmf"));
   const std::string xdmf((std::istreambuf_iterator<char>(x)), std::istreambuf_iterator<char>());
   CHECK(xdmf.find(fmt::format("NumberOfElements=\"{}\"", first_n)) != std::string::npos);
   CHECK(xdmf.find(fmt::format("NumberOfElements=\"{}\"", last_n)) != std::string::npos);

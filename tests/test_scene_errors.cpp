@@ -113,7 +113,7 @@ TEST_CASE("a WCSPH scene resolves its sound speed and time-step factor", "[scene
   CHECK(s.fluid.wcsph.sound_speed == Approx(10 * std::sqrt(2 * 9.81 * 0.2)));
   CHECK(s.fluid.wcsph.cfl == 0.4);
   CHECK(s.time.cfl == 0.2);  // the incompressible model's, untouched
-  CHECK(s.fluid.wcsph.density_diffusion == "none");
+  CHECK(s.fluid.wcsph.density_diffusion == "antuono");  // without it a dam break gained energy
   CHECK(s.fluid.wcsph.artificial_viscosity == 0);
   const Scene again = load_scene_text(to_yaml(s), "resolved.yaml");
   CHECK(to_yaml(again) == to_yaml(s));
