@@ -949,6 +949,9 @@ Scene parse(const YAML::Node& root, const Context& c) {
                                   "the largest rise of the water's and bodies' energy, a fraction of what they held "
                                   "above the floor at the start",
                                   {0.0, 10.0, true, false}, s.health.energy_gain);
+    s.health.through_walls = number(h, "through_walls",
+                                    "the largest share of the water found behind the tank's walls at once",
+                                    {0.0, 1.0, true, false}, s.health.through_walls);
     h.finish();
   } else {
     top["health"];
@@ -1253,6 +1256,7 @@ std::string to_yaml(const Scene& s) {
   }
   e << YAML::Key << "health" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "energy_gain" << YAML::Value << s.health.energy_gain;
+  e << YAML::Key << "through_walls" << YAML::Value << s.health.through_walls;
   e << YAML::EndMap;
   e << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "file" << YAML::Value << s.output.file;

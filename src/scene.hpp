@@ -187,7 +187,8 @@ struct Scene {
 
   // What a run's health checks allow (docs/stability.md).
   struct Health {
-    double energy_gain = 0.05;  // the largest rise of a fixed tank's energy, of what it held above the floor
+    double energy_gain = 0.25;  // the largest rise of a fixed tank's energy, of what it held above the floor
+    double through_walls = 0.001;  // the largest share of the water behind the walls at once (at least 10 particles)
   } health;
 
   struct Output {

@@ -570,13 +570,20 @@ void Simulation<Dim>::check_health() {
   const auto outside = [&](const Vec<Dim>& x) {
     return !(x.array() >= domain_lo_.array()).all() || !(x.array() <= domain_hi_.array()).all();
   };
-  // Water out of the domain above the walls' top (an open tank) went over a wall: it has left the tank,
-  // as a flood's spray does over a side wall, and is removed. Below the top it went through a wall.
+  // Water above the walls' top (an open tank) and beyond a side wall's surface by more than a spacing,
+  // or out of the domain, went over a wall: it has left the tank, as a flood's spray does over a side
+  // wall, and is removed before it falls back down outside the wall (the 3D flood's did, at 0.7 s).
+  // Below the top it went through a wall.
+  const double dx = scene_.fluid.spacing;
+  const auto beyond_side = [&](const Vec<Dim>& x) {
+    for (int d = 0; d < Dim - 1; ++d)
+      if ((walled_[2 * d] && x[d] < interior_lo_[d] - dx) || (walled_[2 * d + 1] && x[d] > interior_hi_[d] + dx)) return true;
+    return false;
+  };
   const auto spilled = [&](std::ptrdiff_t i, const Vec<Dim>& x) {
-    return particles_.kind[i] == ParticleKind::water && x[Dim - 1] > wall_top_ && outside(x);
+    return particles_.kind[i] == ParticleKind::water && x[Dim - 1] > wall_top_ && (outside(x) || beyond_side(x));
   };
   // Water more than a spacing behind a wall's surface (below its top) went through it.
-  const double dx = scene_.fluid.spacing;
   const auto behind_wall = [&](const Vec<Dim>& x, int& side) {
     if (!(x[Dim - 1] <= wall_top_) && !std::isnan(wall_top_)) return false;  // above an open tank's walls
     for (int d = 0; d < Dim; ++d) {
@@ -586,8 +593,8 @@ void Simulation<Dim>::check_health() {
     return false;
   };
   double fastest2 = 0;
-  std::ptrdiff_t behind = 0, first_behind = n;
-#pragma omp parallel for schedule(static) reduction(min : bad, first_behind) reduction(+ : spills, behind) \
+  std::ptrdiff_t behind = 0, first_behind = n, water = 0;
+#pragma omp parallel for schedule(static) reduction(min : bad, first_behind) reduction(+ : spills, behind, water) \
     reduction(max : fastest2)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const Vec<Dim> x = moving ? frame.to_rest(particles_.position[i]) : particles_.position[i];
@@ -596,21 +603,32 @@ void Simulation<Dim>::check_health() {
     if (finite && spilled(i, x)) ++spills;
     else if (!finite || outside(x)) bad = std::min(bad, i);
     else if (particles_.kind[i] == ParticleKind::water && behind_wall(x, side)) ++behind, first_behind = std::min(first_behind, i);
-    if (particles_.kind[i] == ParticleKind::water) fastest2 = std::max(fastest2, particles_.velocity[i].squaredNorm());
+    if (particles_.kind[i] == ParticleKind::water) {
+      ++water;
+      fastest2 = std::max(fastest2, particles_.velocity[i].squaredNorm());
+    }
   }
-  // Not a stop yet: the 3D flood leaked through its floor's seams until the tank was built to whole
-  // spacings; a stop once a whole run shows none (docs/stability.md).
-  // Counted, and the first one named in the run's summary.
-  if (behind > 0) {
+  // Water behind a wall: counted, the first named in the run's summary; a leak, many at once, stops the
+  // run (a particle squeezed into a corner between a body and a wall is not one: docs/stability.md).
+  if (behind > 0 && bad == n) {
+    int side = 0;
+    const Vec<Dim> x = moving ? frame.to_rest(particles_.position[first_behind]) : particles_.position[first_behind];
+    behind_wall(x, side);
     if (through_walls_.most == 0) {
-      int side = 0;
-      const Vec<Dim> x = moving ? frame.to_rest(particles_.position[first_behind]) : particles_.position[first_behind];
-      behind_wall(x, side);
       through_walls_.first_time = time_;
       through_walls_.first_particle = particles_.id[first_behind];
       through_walls_.first_wall = wall_names(Dim)[side];
     }
     through_walls_.most = std::max(through_walls_.most, static_cast<std::size_t>(behind));
+    const double allowed = std::max(10.0, scene_.health.through_walls * static_cast<double>(water));
+    if (static_cast<double>(behind) > allowed)
+      throw std::runtime_error(fmt::format(
+          "unstable at step {}, t = {:.6g} s: {} water particles are more than a spacing behind the tank's walls, "
+          "leaking through them (particle {} behind the {} wall, x = [{:.4g}] m); try a smaller time.cfl, more "
+          "tank.wall_layers (health.through_walls is the limit, {} of the water)",
+          steps_, time_, behind, particles_.id[first_behind], wall_names(Dim)[side],
+          fmt::join(particles_.position[first_behind].data(), particles_.position[first_behind].data() + Dim, ", "),
+          scene_.health.through_walls));
   }
   // The step was planned for time.cfl h of motion at its fastest: water that moved more than h in it,
   // and more than twice the plan, accelerated several-fold within one step, which a stable flow does not.

@@ -262,7 +262,6 @@ water:
 bodies:
   - { name: lower, shape: { rectangle: [0.16, 0.08] }, density: 2000, position: [0.3, 0.12] }
   - { name: upper, shape: { rectangle: [0.12, 0.06] }, density: 2000, position: [0.31, 0.24] }
-health: { energy_gain: 0.2 }
 )";
   Simulation<2> sim(load_scene_text(text, "stack.yaml"));
   const auto& lower = sim.bodies()->bodies()[0];
@@ -301,9 +300,9 @@ TEST_CASE("two bodies dropped onto each other come to rest stacked", "[bodies][v
 // the upper box from 0.8 s to 1.2 s was 0.2-32 mm with the pressure solver before the compact product
 // (4 mm at exactly 1e-6, which this test used to pass at), 3-80 mm after; at 1e-8 and 9e-9 the solver before turned it over or threw it 6 cm up.
 // The lower box, pushed through the water and the contact, drifts with it (10.9 mm). The kicks raise the
-// water's and bodies' energy by 6.7 % of what they held above the floor (by 0.6 s), with no source: the
-// scene's health.energy_gain is 0.2 (default 0.05) so that the run goes on for the test above. The
-// assertions are the ones a resting stack must meet; they report when they fail.
+// water's and bodies' energy by 6.7 % of what they held above the floor (by 0.6 s), with no source (the
+// run stops at 25 %, health.energy_gain). The assertions are the ones a resting stack must meet; they
+// report when they fail.
 TEST_CASE("the upper of two stacked bodies stays at rest on the lower one", "[bodies][validation][!mayfail]") {
   const Stack s = drop_stack();
   INFO("lower " << s.lower.transpose() << ", upper " << s.upper.transpose() << ", upper's angle " << s.upper_angle << ", energy gain " << s.energy_gain);

@@ -1,7 +1,8 @@
 // A run watches its own health (Simulation::check_health): water that moves more than h in a step planned
-// for time.cfl h stops the run with the step, the time, the particle and the cause, and so does energy
-// that grows in a closed tank; water found behind a wall's surface is counted and the first named
-// (docs/stability.md). The time step is planned for the fastest particle, water, wall or body.
+// for time.cfl h stops the run with the step, the time, the particle and the cause, and so do energy
+// that grows in a closed tank and water leaking through a wall; a few particles behind a wall's surface
+// are counted and the first named (docs/stability.md). The time step is planned for the fastest
+// particle, water, wall or body.
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 
@@ -38,6 +39,37 @@ TEST_CASE("water behind a wall's surface is counted and the first named", "[heal
   CHECK(w.first_particle == id);
   CHECK(w.first_wall == "bottom");
   CHECK(w.first_time == Approx(sim.time()));
+}
+
+// Spray over a side wall's top: a water particle above the open tank's walls and two spacings beyond the
+// right wall's surface has left the tank, and leaves the run before it can fall down outside the wall
+// (where it would be water behind a wall, and then out of the domain).
+TEST_CASE("water over a side wall's top leaves the run", "[health]") {
+  Simulation<2> sim(load_scene_text(pool, "pool.yaml"));
+  auto& p = sim.particles();
+  std::size_t k = 0;
+  while (p.kind[k] != ParticleKind::water) ++k;
+  p.position[k] = Vec<2>(0.42, 0.41);
+  p.velocity[k] = Vec<2>(0.5, -0.5);
+  sim.step();
+  CHECK(sim.spilled() == 1);
+  CHECK(sim.through_walls().most == 0);
+}
+
+// A leak: eleven water particles put two spacings below the floor's surface at once, more than the
+// health.through_walls share of the pool's 800 (0.1 %) and more than 10, stop the run, which says so.
+TEST_CASE("water leaking through a wall stops the run", "[health]") {
+  Simulation<2> sim(load_scene_text(pool, "pool.yaml"));
+  auto& p = sim.particles();
+  int moved = 0;
+  for (std::size_t k = 0; k < p.size() && moved < 11; ++k)
+    if (p.kind[k] == ParticleKind::water) {
+      p.position[k] = Vec<2>(0.1 + 0.02 * moved++, -0.02);
+      p.velocity[k] = Vec<2>::Zero();
+    }
+  CHECK_THROWS_WITH(sim.step(), Contains("unstable at step 1") &&
+                                    Contains("11 water particles are more than a spacing behind the tank's walls") &&
+                                    Contains("behind the bottom wall"));
 }
 
 // The same pool runs clean: the checks do not fire on water at rest.
@@ -103,18 +135,18 @@ TEST_CASE("a CFL breach stops the run with the particle and its speed", "[health
                        Contains("a CFL breach: the step was planned for 0.2 h"));
 }
 
-// Water at rest given 0.5 m/s in a closed, fixed tank within one step: 0.125 J/kg, 13 % of the 0.98 J/kg
-// it holds above the floor (g H / 2, H = 0.2 m), with no source; the run stops and says so. The same pool
-// left alone gains less than 0.1 %.
+// Water at rest given 1 m/s in a closed, fixed tank within one step: 0.5 J/kg, 51 % of the 0.98 J/kg it
+// holds above the floor (g H / 2, H = 0.2 m), with no source, above the 25 % of health.energy_gain; the
+// run stops and says so. The same pool left alone gains less than 0.1 %.
 TEST_CASE("energy growing with no source stops the run", "[health]") {
   Simulation<2> sim(load_scene_text(pool, "pool.yaml"));
   auto& p = sim.particles();
   CHECK_THROWS_WITH(step_with(sim,
                               [&] {
                                 for (std::size_t i = 0; i < p.size(); ++i)
-                                  if (p.kind[i] == ParticleKind::water) p.velocity[i] = Vec<2>(0, 0.5);
+                                  if (p.kind[i] == ParticleKind::water) p.velocity[i] = Vec<2>(0, 1.0);
                               }),
-                    Contains("unstable at step 1") && Contains("energy grew by 12.") &&
+                    Contains("unstable at step 1") && Contains("energy grew by 5") &&
                         Contains("in a tank with no source of energy (the water gained"));
   Simulation<2> still(load_scene_text(pool, "pool.yaml"));
   still.run(nullptr);

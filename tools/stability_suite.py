@@ -158,9 +158,20 @@ def note(r):
     return "; ".join(bits).replace("|", "\\|")
 
 
+def version(program):
+    """The program's version and the checkout's commit (the program is taken to be built from it)."""
+    try:
+        v = subprocess.run([program, "--version"], capture_output=True, text=True).stdout.strip()
+        c = subprocess.run(["git", "-C", ROOT, "describe", "--always", "--dirty"], capture_output=True,
+                           text=True).stdout.strip()
+        return f"{v} at {c}" if c else v
+    except OSError:
+        return "?"
+
+
 def table(rows, program):
     lines = [BEGIN,
-             f"Written by `tools/stability_suite.py` ({time.strftime('%Y-%m-%d')}, `{os.path.relpath(program, ROOT)}`, "
+             f"Written by `tools/stability_suite.py` ({time.strftime('%Y-%m-%d')}, flotsam {version(program)}, "
              "one thread per run, two runs at once). *Energy*: the largest rise of the water's and bodies' "
              "mechanical energy above the start, in % of what they held above the floor (a run stops at 5 %).",
              "",
@@ -179,6 +190,33 @@ def table(rows, program):
     return "\n".join(lines)
 
 
+def read_csv(path):
+    rows = []
+    for r in csv.DictReader(open(path)):
+        for key in ("t", "wall", "energy_gain", "volume_change", "kinetic_end", "drift"):
+            if r.get(key) not in (None, ""):
+                r[key] = float(r[key])
+            elif key in ("volume_change", "kinetic_end", "drift"):
+                r.pop(key, None)
+        r["run"] = int(r["run"])
+        r["through_walls"] = int(r["through_walls"] or 0)
+        rows.append(r)
+    return rows
+
+
+def write_doc(path, text):
+    """Puts the table between its markers in the markdown file (or at its end under a heading)."""
+    if not path:
+        return
+    doc = open(path).read()
+    if BEGIN in doc and END in doc:
+        doc = doc[:doc.index(BEGIN)] + text + doc[doc.index(END) + len(END):]
+    else:
+        doc = doc.rstrip() + "\n\n## The stability suite\n" + text + "\n"
+    open(path, "w").write(doc)
+    print(f"wrote {path}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--program", default=os.path.join(ROOT, "build", "src", "flotsam"))
@@ -187,6 +225,7 @@ def main():
     ap.add_argument("--timeout", type=float, default=1800, help="seconds per run")
     ap.add_argument("--only", default="", help="run only the cases whose name contains this")
     ap.add_argument("--list", action="store_true")
+    ap.add_argument("--from-csv", help="write the table from an earlier run's suite.csv instead of running")
     ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "stability.md"),
                     help="the markdown file whose table is rewritten (empty: none)")
     a = ap.parse_args()
@@ -194,6 +233,10 @@ def main():
     if a.list:
         for k, r in enumerate(todo):
             print(k, r[0], r[2], r[3], " ".join(r[4]))
+        return 0
+    if a.from_csv:
+        rows = read_csv(a.from_csv)
+        write_doc(a.doc, table(rows, a.program))
         return 0
     os.makedirs(a.out, exist_ok=True)
     rows = []
@@ -212,15 +255,7 @@ def main():
         w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
-    text = table(rows, a.program)
-    if a.doc:
-        doc = open(a.doc).read()
-        if BEGIN in doc and END in doc:
-            doc = doc[:doc.index(BEGIN)] + text + doc[doc.index(END) + len(END):]
-        else:
-            doc = doc.rstrip() + "\n\n## The stability suite\n" + text + "\n"
-        open(a.doc, "w").write(doc)
-        print(f"wrote {a.doc}")
+    write_doc(a.doc, table(rows, a.program))
     print(f"wrote {os.path.join(a.out, 'suite.csv')}")
     return 0 if all(r["result"] == "stable" for r in rows) else 1
 
