@@ -41,6 +41,11 @@ TankMotion<Dim> make_tank_motion(const Scene::TankMotion& mo) {
   return TankMotion<Dim>::table(std::move(splines), mo.quantity == "rotation", pivot, axis);
 }
 
+// What sets the step, for the advice of a run that stopped: the model's own CFL factor.
+std::string step_keys(const Scene& s) {
+  return s.fluid.model == "wcsph" ? "a smaller fluid.wcsph.cfl or time.max_dt" : "a smaller time.cfl or time.max_dt";
+}
+
 KernelType kernel_type(const std::string& name) {
   return name == "wendland_c2" ? KernelType::wendland_c2 : KernelType::cubic_spline;
 }
@@ -624,11 +629,11 @@ void Simulation<Dim>::check_health() {
     if (static_cast<double>(behind) > allowed)
       throw std::runtime_error(fmt::format(
           "unstable at step {}, t = {:.6g} s: {} water particles are more than a spacing behind the tank's walls, "
-          "leaking through them (particle {} behind the {} wall, x = [{:.4g}] m); try a smaller time.cfl, more "
+          "leaking through them (particle {} behind the {} wall, x = [{:.4g}] m); try {}, more "
           "tank.wall_layers (health.through_walls is the limit, {} of the water)",
           steps_, time_, behind, particles_.id[first_behind], wall_names(Dim)[side],
           fmt::join(particles_.position[first_behind].data(), particles_.position[first_behind].data() + Dim, ", "),
-          scene_.health.through_walls));
+          step_keys(scene_), scene_.health.through_walls));
   }
   // The step was planned for time.cfl h of motion at its fastest: water that moved more than h in it,
   // and more than twice the plan, accelerated several-fold within one step, which a stable flow does not.
@@ -639,10 +644,10 @@ void Simulation<Dim>::check_health() {
       if (particles_.kind[i] == ParticleKind::water && particles_.velocity[i].squaredNorm() == fastest2) fastest = i;
     throw std::runtime_error(fmt::format(
         "unstable at step {}, t = {:.6g} s: water particle {} moved {:.3g} h in one step (|u| = {:.4g} m/s, dt = {:.4g} s, "
-        "x = [{:.4g}] m), a CFL breach: the step was planned for {} h; try a smaller time.cfl or time.max_dt",
+        "x = [{:.4g}] m), a CFL breach: the step was planned for {} h; try {}",
         steps_, time_, particles_.id[fastest], std::sqrt(fastest2) * dt_ / kernel_.h(), std::sqrt(fastest2), dt_,
         fmt::join(particles_.position[fastest].data(), particles_.position[fastest].data() + Dim, ", "),
-        scene_.fluid.model == "wcsph" ? "at most" : fmt::format("{}", scene_.time.cfl)));
+        scene_.fluid.model == "wcsph" ? "at most" : fmt::format("{}", scene_.time.cfl), step_keys(scene_)));
   }
   if (spills > 0 && bad == n) {
     if (spilled_ == 0) first_spill_ = time_;
@@ -672,9 +677,9 @@ void Simulation<Dim>::check_health() {
       : fmt::format("particle of body '{}'", bodies_ ? bodies_->bodies()[particles_.body[bad]].input.name : "?");
   throw std::runtime_error(fmt::format(
       "unstable at step {}, t = {:.6g} s: {} {} {} (x = [{}] m, u = [{}] m/s, P = {:.4g} Pa); "
-      "try a smaller time.cfl or time.max_dt",
+      "try {}",
       steps_, time_, what, particles_.id[bad], cause, xs, us,
-      particles_.pressure[bad]));
+      particles_.pressure[bad], step_keys(scene_)));
 }
 
 template <int Dim>
@@ -704,8 +709,8 @@ void Simulation<Dim>::watch_energy() {
   throw std::runtime_error(fmt::format(
       "unstable at step {}, t = {:.6g} s: the water's and bodies' energy grew by {:.3g} % of the {:.4g} J they "
       "started with above the floor, in a tank with no source of energy ({}); try coupling: bullet (strong) "
-      "for a light body, a smaller time.cfl or time.max_dt (health.energy_gain is the limit)",
-      steps_, time_, 100 * gain, energy_scale_, culprit));
+      "for a light body (ISPH), {} (health.energy_gain is the limit)",
+      steps_, time_, 100 * gain, energy_scale_, culprit, step_keys(scene_)));
 }
 
 template <int Dim>

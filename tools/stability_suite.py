@@ -67,7 +67,9 @@ def runs(only):
             continue
         for model in MODELS:
             extra = sets[model] if isinstance(sets, dict) else sets
-            for coupling in COUPLINGS:
+            # WCSPH hands the water's force to Bullet once a step whatever the coupling (bullet-explicit
+            # is the same run), and the passive solid is ISPH's only
+            for coupling in COUPLINGS if model == "isph" else ["bullet"]:
                 overrides = list(extra) + [f"coupling={coupling}"]
                 if model != "isph":
                     overrides.insert(0, f"fluid.model={model}")
@@ -173,7 +175,9 @@ def table(rows, program):
     lines = [BEGIN,
              f"Written by `tools/stability_suite.py` ({time.strftime('%Y-%m-%d')}, flotsam {version(program)}, "
              "one thread per run, two runs at once). *Energy*: the largest rise of the water's and bodies' "
-             "mechanical energy above the start, in % of what they held above the floor (a run stops at 5 %).",
+             "mechanical energy above the start, in % of what they held above the floor (a run stops at 25 %). "
+             "WCSPH hands the water's force to Bullet once a step (explicitly) whatever `coupling` says, and "
+             "the passive solid (`koshizuka-oka`) is ISPH's only: WCSPH has one row per case.",
              "",
              "| case | model | coupling | result | t (s) | steps | wall (s) | energy (%) | cause, notes |",
              "|---|---|---|---|---|---|---|---|---|"]
@@ -229,7 +233,7 @@ def main():
     ap.add_argument("--doc", default=os.path.join(ROOT, "docs", "stability.md"),
                     help="the markdown file whose table is rewritten (empty: none)")
     a = ap.parse_args()
-    todo = [r for r in runs(a.only) if not (r[2] == "wcsph" and r[3] == "koshizuka-oka")]
+    todo = list(runs(a.only))
     if a.list:
         for k, r in enumerate(todo):
             print(k, r[0], r[2], r[3], " ".join(r[4]))
