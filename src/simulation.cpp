@@ -699,18 +699,24 @@ void Simulation<Dim>::watch_energy() {
   if (!(gain > limit)) return;
   const double water = (kinetic_energy() + potential_energy()) * (Dim == 2 ? scene_.depth : 1.0) - water_energy_start_;
   std::string culprit = fmt::format("the water gained {:.4g} J", water);
-  if (bodies_) {
+  // the other couplings for the body that gained the most (ISPH; WCSPH's hand-off is always explicit)
+  std::string advice;
+  if (bodies_ && !body_energy_start_.empty()) {
     std::size_t worst = 0;
     double most = -std::numeric_limits<double>::infinity();
     for (std::size_t b = 0; b < body_energy_start_.size(); ++b)
       if (const double e = bodies_->energy(b) - body_energy_start_[b]; e > most) most = e, worst = b;
-    culprit += fmt::format(", body '{}' the most of the bodies, {:.4g} J", bodies_->bodies()[worst].input.name, most);
+    const auto& body = bodies_->bodies()[worst];
+    culprit += fmt::format(", body '{}' the most of the bodies, {:.4g} J", body.input.name, most);
+    if (scene_.fluid.model == "isph")
+      advice = body.passive  ? "coupling: bullet for it, "
+               : body.strong ? "coupling: koshizuka-oka or a finer fluid.spacing for it, "
+                             : "coupling: bullet (strong) for it, ";
   }
   throw std::runtime_error(fmt::format(
       "unstable at step {}, t = {:.6g} s: the water's and bodies' energy grew by {:.3g} % of the {:.4g} J they "
-      "started with above the floor, in a tank with no source of energy ({}); try coupling: bullet (strong) "
-      "for a light body (ISPH), {} (health.energy_gain is the limit)",
-      steps_, time_, 100 * gain, energy_scale_, culprit, step_keys(scene_)));
+      "started with above the floor, in a tank with no source of energy ({}); try {}{} (health.energy_gain is the limit)",
+      steps_, time_, 100 * gain, energy_scale_, culprit, advice, step_keys(scene_)));
 }
 
 template <int Dim>

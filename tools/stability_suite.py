@@ -53,8 +53,11 @@ COUPLINGS = ["bullet", "bullet-explicit", "koshizuka-oka"]
 ADVICE = {
     "CFL breach": "a smaller `time.cfl` or `time.max_dt`",
     "non-finite value": "a smaller `time.cfl`; for a light body, `coupling: bullet`",
-    "left the domain": "a smaller `time.cfl`; walls at least 2 h thick (`tank.wall_layers`)",
-    "energy growth": "`coupling: bullet` (strong) for a light body; a smaller `time.cfl`",
+    "left the domain": "a smaller `time.cfl` (`fluid.wcsph.cfl`); more `tank.wall_layers`; ISPH for a heavy body "
+                       "landing on the floor",
+    "energy growth": "for a body lighter than the water it moves, ISPH with `coupling: bullet` (strong) in 2D or "
+                     "`koshizuka-oka` in 3D; for one much heavier than water landing on the floor, a Bullet "
+                     "coupling (the passive solid has no contacts); a smaller `time.cfl`",
     "pressure solve": "`fluid.pressure_poisson.max_iterations`, or `solver: cholmod`",
     "coupling diverged": "`coupling: bullet-explicit` for that body, or a finer `fluid.spacing`",
     "timed out": "(the suite's time limit per run)",
