@@ -27,6 +27,13 @@ Vec<Dim> from3(const Vec3& v) {
   for (int d = 0; d < Dim; ++d) out[d] = v[d];
   return out;
 }
+// A hinged body's turn about its axis from orientation 0: the twist of its quaternion.
+template <int Dim>
+double hinge_angle(const RigidBody<Dim>& b) {
+  const Quaternion& q = b.state.orientation;
+  return 2 * std::atan2(q.vec().dot(b.input.hinge_axis), q.w());
+}
+
 template <int Dim>
 Eigen::Matrix3d world_inertia(const RigidBody<Dim>& b) {
   const Eigen::Matrix3d R = b.state.orientation.toRotationMatrix();
@@ -345,9 +352,7 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
       // The spring and the damper of the hinge, explicit over the step: -k angle - c angular velocity, the
       // angle the body's turn about the axis from orientation 0 (the twist of its quaternion).
       const Vec3& a = body.input.hinge_axis;
-      const Quaternion& q = body.state.orientation;
-      const double angle = 2 * std::atan2(q.vec().dot(a), q.w());
-      body.joint_torque = -(body.input.hinge_stiffness * angle + body.input.hinge_damping * body.state.angular_velocity.dot(a)) * a;
+      body.joint_torque = -(body.input.hinge_stiffness * hinge_angle(body) + body.input.hinge_damping * body.state.angular_velocity.dot(a)) * a;
     }
     if (!body.held) world_->apply(body.bullet, body.force, body.torque + body.joint_torque);
   }
@@ -474,10 +479,7 @@ double RigidBodies<Dim>::energy(std::size_t b) const {
       body.passive ? w.dot(body.particle_inertia * w) * body.mass / static_cast<double>(std::max<std::size_t>(body.particles, 1))
                    : w.dot(body.inertia.cwiseProduct(w));
   double spring = 0;
-  if (body.input.hinge) {
-    const double angle = 2 * std::atan2(s.orientation.vec().dot(body.input.hinge_axis), s.orientation.w());
-    spring = 0.5 * body.input.hinge_stiffness * angle * angle;
-  }
+  if (body.input.hinge) spring = 0.5 * body.input.hinge_stiffness * std::pow(hinge_angle(body), 2);
   return 0.5 * body.mass * s.velocity.squaredNorm() + 0.5 * rotation - body.mass * gravity_.dot(s.position) + spring;
 }
 

@@ -222,7 +222,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
   if (tank_motion_.moves()) {
     energy_gain_ = std::numeric_limits<double>::quiet_NaN();
   } else {
-    water_energy_start_ = (kinetic_energy() + potential_energy()) * (Dim == 2 ? scene.depth : 1.0);
+    water_energy_start_ = water_energy();
     energy_start_ = mechanical_energy();
     double mass = particles_.mass * (Dim == 2 ? scene.depth : 1.0) *
                   static_cast<double>(std::count(particles_.kind.begin(), particles_.kind.end(), ParticleKind::water));
@@ -697,7 +697,7 @@ void Simulation<Dim>::watch_energy() {
         "energy (Bullet's contact solver pushed bodies apart); try a smaller time.max_dt (health.energy_gain is the limit)",
         steps_, time_, bodies_->contact_work(), 100 * bodies_->contact_work() / energy_scale_, energy_scale_));
   if (!(gain > limit)) return;
-  const double water = (kinetic_energy() + potential_energy()) * (Dim == 2 ? scene_.depth : 1.0) - water_energy_start_;
+  const double water = water_energy() - water_energy_start_;
   std::string culprit = fmt::format("the water gained {:.4g} J", water);
   // the other couplings for the body that gained the most (ISPH; WCSPH's hand-off is always explicit)
   std::string advice;
@@ -720,8 +720,21 @@ void Simulation<Dim>::watch_energy() {
 }
 
 template <int Dim>
+double Simulation<Dim>::water_energy() const {
+  // one pass: kinetic and potential together, the whole depth in 2D
+  const auto& p = particles_;
+  const Vec<Dim> g = to_vec<Dim>(scene_.gravity);
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  double e = 0;
+#pragma omp parallel for schedule(static) reduction(+ : e)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    if (p.kind[i] == ParticleKind::water) e += p.mass * (0.5 * p.velocity[i].squaredNorm() - g.dot(p.position[i]));
+  return e * (Dim == 2 ? scene_.depth : 1.0);
+}
+
+template <int Dim>
 double Simulation<Dim>::mechanical_energy() const {
-  double e = (kinetic_energy() + potential_energy()) * (Dim == 2 ? scene_.depth : 1.0);
+  double e = water_energy();
   if (bodies_)
     for (std::size_t b = 0; b < bodies_->bodies().size(); ++b) e += bodies_->energy(b);
   return e;

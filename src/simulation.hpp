@@ -91,7 +91,8 @@ class Simulation {
   double water_volume() const;
   double kinetic_energy() const;
   double potential_energy() const;  // of the water in gravity, -sum m g . x
-  // The water's kinetic and potential energy and the bodies' (RigidBodies::energy), J (2D: of the depth)
+  // The water's kinetic and potential energy, J (2D: of the depth), and with the bodies' (RigidBodies::energy)
+  double water_energy() const;
   double mechanical_energy() const;
   // Energy budget: each stage's change of the water's kinetic and potential energy (Stage::kinetic,
   // Stage::potential), to find where a run gains energy it should not. Costs two passes per stage.

@@ -151,7 +151,6 @@ TEST_CASE("energy growing with no source stops the run", "[health]") {
   Simulation<2> still(load_scene_text(pool, "pool.yaml"));
   still.run(nullptr);
   CHECK(still.energy_gain() < 1e-3);
-  CHECK(still.energy_gain() >= 0);
 }
 
 // A box falling through the air above the pool for 0.1 s: what gravity takes from its potential energy

@@ -44,6 +44,15 @@ TEST_CASE("a valid scene loads with its defaults", "[scene]") {
   CHECK(to_yaml(again) == to_yaml(s));
 }
 
+// A body thrown in faster than a fall through the water's height sets the default sound speed: ten times
+// its 10 m/s, against 10 sqrt(2 g 0.2) = 19.8 m/s from the water alone.
+TEST_CASE("a WCSPH scene's sound speed follows a fast body", "[scene]") {
+  const Scene s = load_scene_text(std::string(good) + "bodies:\n  - { name: ball, shape: { circle: 0.02 }, density: 1200, "
+                                                      "position: [0.3, 0.35], velocity: [0, -10] }\n",
+                                  "scene.yaml", {"fluid.model=wcsph"});
+  CHECK(s.fluid.wcsph.sound_speed == Approx(100));
+}
+
 TEST_CASE("scene errors name file, line, column and key", "[scene]") {
   using Catch::Matchers::Contains;
   // unknown key, with a suggestion
