@@ -35,7 +35,7 @@ double smagorinsky_viscosity(const Particles<Dim>& p, const NeighbourList<Dim>& 
     Eigen::Matrix<double, Dim, Dim> grad_u = Eigen::Matrix<double, Dim, Dim>::Zero();
     const Vec<Dim>& ui = p.velocity[i];
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
-      grad_u += (p.velocity[j] - ui) * (k.F(r) * xij).transpose();
+      add_outer_product(grad_u, 1.0, Vec<Dim>(p.velocity[j] - ui), Vec<Dim>(k.F(r) * xij));
     });
     grad_u = p.volume * grad_u * correction[i].transpose();  // row a: grad of u_a, corrected
     const Eigen::Matrix<double, Dim, Dim> S = 0.5 * (grad_u + grad_u.transpose());

@@ -42,7 +42,7 @@ void ParticleShifting<Dim>::apply(Particles<Dim>& p, const NeighbourList<Dim>& n
       const double w = k.W(r) / w_dx;
       const Vec<Dim> g = k.F(r) * xij;
       gradC += p.volume * (1.0 + 0.2 * w * w * w * w) * g;
-      if (p.kind[j] == ParticleKind::water) grad_u += p.volume * (p.velocity[j] - ui) * g.transpose();
+      if (p.kind[j] == ParticleKind::water) add_outer_product(grad_u, p.volume, Vec<Dim>(p.velocity[j] - ui), g);
     });
     Vec<Dim> dr = -par_.A * h * speed * dt * gradC;
     if (near_surface_[i]) {

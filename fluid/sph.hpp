@@ -99,7 +99,7 @@ void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Ke
     bool between = false, water = true;
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
       sum += k.W(r);
-      if (correction) m -= p.volume * k.F(r) * xij * xij.transpose();
+      if (correction) add_outer_product(m, -p.volume * k.F(r), xij, xij);
       water = water && p.kind[j] == ParticleKind::water;
       if (is_fluid(p.kind[j])) {
         ++fluid;
@@ -236,7 +236,7 @@ inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const NeighbourList<D
     v[0] = 1;
     v.template tail<Dim>() = -xij;
     const double w = k.W(r);
-    m += w * v * v.transpose();
+    add_outer_product(m, w, v, v);
     rhs += w * p.pressure[j] * v;
   });
   double fitted = Pi;

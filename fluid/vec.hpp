@@ -12,3 +12,18 @@ template <int Dim>
 constexpr int vertical_axis = Dim - 1;
 
 }  // namespace flotsam
+
+namespace flotsam {
+
+// m += (s a) b^T, entry by entry. For the pair loops' sums of outer products: Eigen's `s * a *
+// b.transpose()` builds its product on the stack in pieces that the following load spans, a
+// store-forwarding stall that was a third of the summation density's time in 3D. Same rounding.
+template <class M, class A, class B>
+inline void add_outer_product(M& m, double s, const A& a, const B& b) {
+  for (int r = 0; r < M::RowsAtCompileTime; ++r) {
+    const double sa = s * a[r];
+    for (int c = 0; c < M::ColsAtCompileTime; ++c) m(r, c) += sa * b[c];
+  }
+}
+
+}  // namespace flotsam

@@ -93,7 +93,7 @@ void Wcsph<Dim>::rates() {
         for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
           const double VF = p.volume * k.F(r);
           grad += (p.density[j] - p.density[i]) * VF * xij;
-          moment -= VF * xij * xij.transpose();
+          add_outer_product(moment, -VF, xij, xij);
         });
       density_gradient_[i] = correction_of<Dim>(moment) * grad;
     }
