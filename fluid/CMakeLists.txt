@@ -1,5 +1,6 @@
 add_library(flotsam_fluid STATIC
   neighbour_list.cpp
+  kernel_pairs.cpp
   pressure_poisson.cpp
   conjugate_gradient.cpp
   symmetric_product.cpp

@@ -13,15 +13,14 @@
 
 #include <Eigen/Core>
 
-#include "kernel.hpp"
-#include "neighbour_list.hpp"
+#include "kernel_pairs.hpp"
 #include "particles.hpp"
 
 namespace flotsam {
 
 // Fills nu_t (m^2/s) for every particle (0 for walls and bodies) and returns its largest value.
 template <int Dim>
-double smagorinsky_viscosity(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
+double smagorinsky_viscosity(const Particles<Dim>& p, const KernelPairs<Dim>& pairs,
                              const std::vector<Eigen::Matrix<double, Dim, Dim>>& correction, double cs, double dx,
                              std::vector<double>& nu_t) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
@@ -34,8 +33,8 @@ double smagorinsky_viscosity(const Particles<Dim>& p, const NeighbourList<Dim>& 
     if (p.kind[i] != ParticleKind::water) continue;
     Eigen::Matrix<double, Dim, Dim> grad_u = Eigen::Matrix<double, Dim, Dim>::Zero();
     const Vec<Dim>& ui = p.velocity[i];
-    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
-      add_outer_product(grad_u, 1.0, Vec<Dim>(p.velocity[j] - ui), Vec<Dim>(k.F(r) * xij));
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double F, double) {
+      add_outer_product(grad_u, 1.0, Vec<Dim>(p.velocity[j] - ui), Vec<Dim>(F * xij));
     });
     grad_u = p.volume * grad_u * correction[i].transpose();  // row a: grad of u_a, corrected
     const Eigen::Matrix<double, Dim, Dim> S = 0.5 * (grad_u + grad_u.transpose());

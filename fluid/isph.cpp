@@ -41,14 +41,15 @@ void Isph<Dim>::particle_shifting(double last_dt) {
 
 template <int Dim>
 void Isph<Dim>::density_and_free_surface() {
-  summation_density(p_, neighbours_, kernel_, &fluid_count_, &correction_, &water_only_);  // and the gradient correction
+  pairs_.build(p_, neighbours_, kernel_);  // the positions stay until the corrector moves the water
+  summation_density(p_, pairs_, kernel_, &fluid_count_, &correction_, &water_only_);  // and the gradient correction
   mark_free_surface(p_, par_.rho0, par_.beta, &fluid_count_, trapped_);
-  ppe_.set_free_surface_pressure(p_, neighbours_, kernel_, correction_, dx_);
+  ppe_.set_free_surface_pressure(p_, pairs_, kernel_, correction_, dx_);
 }
 
 template <int Dim>
 void Isph<Dim>::eddy_viscosity() {
-  largest_nu_t_ = smagorinsky_viscosity(p_, neighbours_, kernel_, correction_, par_.smagorinsky, dx_, nu_t_);
+  largest_nu_t_ = smagorinsky_viscosity(p_, pairs_, correction_, par_.smagorinsky, dx_, nu_t_);
 }
 
 template <int Dim>
@@ -60,7 +61,7 @@ double Isph<Dim>::stable_time_step() const {
 
 template <int Dim>
 void Isph<Dim>::predictor(double dt) {
-  viscous_and_gravity(p_, neighbours_, kernel_, par_.nu, par_.gravity, eddy());
+  viscous_and_gravity(p_, pairs_, par_.nu, par_.gravity, eddy());
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
   if (par_.body_reactions) {
     // The viscous reaction on each body particle: -sum_i m nu a_ij (u_j - u_i), from the body's side so
@@ -74,10 +75,10 @@ void Isph<Dim>::predictor(double dt) {
     for (std::ptrdiff_t j = 0; j < n; ++j) {
       viscous_reaction_[j] = Vec<Dim>::Zero();
       if (p_.kind[j] != ParticleKind::body) continue;
-      for_each_neighbour(p_, neighbours_, j, [&](std::uint32_t i, const Vec<Dim>&, double r) {
+      for_each_pair(p_, pairs_, j, [&](std::uint32_t i, const Vec<Dim>&, double, double, double lap) {
         if (p_.kind[i] != ParticleKind::water) return;
         const double nu = pair_viscosity(p_, par_.nu, eddy(), i, j);  // as i saw it
-        viscous_reaction_[j] -= m * nu * laplacian_weight(kernel_, p_.volume, r) * (p_.velocity[j] - p_.velocity[i]);
+        viscous_reaction_[j] -= m * nu * lap * (p_.velocity[j] - p_.velocity[i]);
       });
     }
   }
@@ -88,12 +89,12 @@ void Isph<Dim>::predictor(double dt) {
 
 template <int Dim>
 void Isph<Dim>::pressure_poisson_assembly(double dt) {
-  ppe_.assemble(p_, neighbours_, kernel_, dt, par_.rho0, par_.alpha, par_.gravity);
+  ppe_.assemble(p_, pairs_, dt, par_.rho0, par_.alpha, par_.gravity);
 }
 
 template <int Dim>
 void Isph<Dim>::pressure_poisson_update_bodies() {
-  ppe_.update_moving_rows(p_, neighbours_, kernel_, par_.rho0, par_.gravity);
+  ppe_.update_moving_rows(p_, pairs_, par_.rho0, par_.gravity);
 }
 
 template <int Dim>
@@ -127,7 +128,7 @@ void Isph<Dim>::pressure_acceleration() {
   for (std::ptrdiff_t i = 0; i < n; ++i)
     if (is_fluid(p_.kind[i]))  // applied in advance(); a solid's particle: over its body's density
       pressure_acceleration_[i] =
-          -pressure_gradient(p_, neighbours_, kernel_, correction_[i], i, water_only_[i]) / p_.material_density[i];
+          -pressure_gradient(p_, pairs_, kernel_, correction_[i], i, water_only_[i]) / p_.material_density[i];
   pressure_reactions();
 }
 
@@ -147,9 +148,9 @@ void Isph<Dim>::pressure_reactions() {
       reaction_body_[j] = p_.kind[j] == ParticleKind::body ? p_.body[j] : -1;  // not a passive solid's
       if (p_.kind[j] != ParticleKind::body) continue;
       const double Pj = p_.pressure[j];
-      for_each_neighbour(p_, neighbours_, j, [&](std::uint32_t i, const Vec<Dim>& xji, double r) {
+      for_each_pair(p_, pairs_, j, [&](std::uint32_t i, const Vec<Dim>& xji, double, double F, double) {
         if (p_.kind[i] != ParticleKind::water) return;
-        reaction_[j] -= m * c * (p_.pressure[i] + Pj) * kernel_.F(r) * xji;
+        reaction_[j] -= m * c * (p_.pressure[i] + Pj) * F * xji;
       });
     }
   }

@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "kernel.hpp"
+#include "kernel_pairs.hpp"
 #include "neighbour_list.hpp"
 #include "particle_shifting.hpp"
 #include "particles.hpp"
@@ -78,6 +79,7 @@ class Isph {
   int trapped_;  // water with fewer fluid particles than this about it is trapped (sph.hpp)
   std::vector<std::uint16_t> fluid_count_;  // fluid particles within each one's support
   NeighbourList<Dim> neighbours_;
+  KernelPairs<Dim> pairs_;  // built in density_and_free_surface, read until the corrector moves the water
   PressurePoisson<Dim> ppe_;
   std::unique_ptr<PressureSolver> solver_;
   SolveReport last_solve_;

@@ -8,8 +8,7 @@
 namespace flotsam {
 
 template <int Dim>
-void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList<Dim>& nl,
-                                    const Kernel<Dim>& k, double dt, double rho0, double alpha,
+void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, double dt, double rho0, double alpha,
                                     const Vec<Dim>& gravity) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   // Which particles are unknowns of the system: interior water, and the walls within the support of
@@ -21,7 +20,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!is_fluid(p.kind[i])) continue;
-    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>&, double) {
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>&, double, double, double) {
       if (!is_fluid(p.kind[j])) std::atomic_ref<std::int32_t>(row_of_[j]).store(0, std::memory_order_relaxed);
     });
   }
@@ -32,7 +31,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
       particle_of_.push_back(static_cast<std::uint32_t>(i));
     }
   const std::size_t rows = particle_of_.size();
-  A_.resize(rows, nl.capacity());
+  A_.resize(rows, pairs.capacity());
   ++A_.version;
   b_.resize(rows);
   x_.resize(rows);
@@ -53,14 +52,14 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
     const std::size_t o = static_cast<std::size_t>(row) * A_.stride;
     const Vec<Dim> wall_g = water ? Vec<Dim>::Zero() : Vec<Dim>(gravity - p.acceleration[i]);
     const Vec<Dim> n_w = p.normal[i];
-    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double F, double lap) {
       const bool water_j = is_fluid(p.kind[j]);
       if (!water && !water_j) return;  // a wall row averages over water only
-      const double a = laplacian_weight(k, p.volume, r) * density_weight(p, i, j, rho0);
+      const double a = lap * density_weight(p, i, j, rho0);
       diag += a;
       if (water) {
         // a body moves the water with it: its particles' velocities take part in the divergence
-        if (p.kind[j] != ParticleKind::wall) div += divergence_term(p, k, i, j, xij, r);
+        if (p.kind[j] != ParticleKind::wall) div += divergence_term(p, i, j, xij, F);
       } else {
         b += p.material_density[j] * a * wall_g.dot(xij);
         const Vec<Dim> u_rel = p.velocity[j] - dt * p.acceleration[j] - p.velocity[i];  // u^n_f - u_w
@@ -103,8 +102,8 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const NeighbourList
 }
 
 template <int Dim>
-void PressurePoisson<Dim>::update_moving_rows(const Particles<Dim>& p, const NeighbourList<Dim>& nl,
-                                              const Kernel<Dim>& k, double rho0, const Vec<Dim>& gravity) {
+void PressurePoisson<Dim>::update_moving_rows(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, double rho0,
+                                              const Vec<Dim>& gravity) {
   const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(particle_of_.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t row = 0; row < m; ++row) {
@@ -117,9 +116,9 @@ void PressurePoisson<Dim>::update_moving_rows(const Particles<Dim>& p, const Nei
     // as in assemble(): the hydrostatic term with the body's acceleration, and the free-surface neighbours
     const Vec<Dim> wall_g = gravity - p.acceleration[i];
     double b = 0;
-    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double, double lap) {
       if (!is_fluid(p.kind[j])) return;
-      const double a = laplacian_weight(k, p.volume, r) * density_weight(p, i, j, rho0);
+      const double a = lap * density_weight(p, i, j, rho0);
       b += p.material_density[j] * a * wall_g.dot(xij);
       if (row_of_[j] < 0) b += a * p.pressure[j];
     });
@@ -204,7 +203,7 @@ void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p) {
 }
 
 template <int Dim>
-void PressurePoisson<Dim>::set_free_surface_pressure(Particles<Dim>& p, const NeighbourList<Dim>& nl,
+void PressurePoisson<Dim>::set_free_surface_pressure(Particles<Dim>& p, const KernelPairs<Dim>& pairs,
                                                      const Kernel<Dim>& k,
                                                      const std::vector<Eigen::Matrix<double, Dim, Dim>>& correction,
                                                      double dx) {
@@ -213,7 +212,7 @@ void PressurePoisson<Dim>::set_free_surface_pressure(Particles<Dim>& p, const Ne
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (is_fluid(p.kind[i]) && p.free_surface[i])  // the corrector's gradient
-      surface_pressure_[i] = 0.5 * dx * pressure_gradient(p, nl, k, correction[i], i, false).norm();  // no fit
+      surface_pressure_[i] = 0.5 * dx * pressure_gradient(p, pairs, k, correction[i], i, false).norm();  // no fit
   }
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)

@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "kernel.hpp"
-#include "neighbour_list.hpp"
+#include "kernel_pairs.hpp"
 #include "particles.hpp"
 #include "system_matrix.hpp"
 
@@ -35,19 +35,19 @@ class PressurePoisson {
  public:
   // `velocity` holds the predicted u* of the water and the prescribed velocity of the walls,
   // `acceleration` the walls' prescribed acceleration.
-  void assemble(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
-                double dt, double rho0, double alpha, const Vec<Dim>& gravity);
+  void assemble(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, double dt, double rho0, double alpha,
+                const Vec<Dim>& gravity);
   // Free-surface particles sit dx/2 below the surface their volume reaches up to, so P = 0 on them puts
   // the whole water's pressure dx/2 too low (a floating box sank dx/2 deeper than Archimedes says). Their
   // Dirichlet value is the pressure of that half layer, dx/2 |grad P|, with the gradient of the pressure
   // the particles carry from the last step: the surface is an isobar, so grad P is along its normal, and
   // water in free fall (grad P = 0) keeps P = 0. Call before assemble(), once per step.
-  void set_free_surface_pressure(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
+  void set_free_surface_pressure(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const Kernel<Dim>& k,
                                  const std::vector<Eigen::Matrix<double, Dim, Dim>>& correction, double dx);
   // The right-hand side of the body rows again, for the bodies' new trial accelerations (the matrix
   // depends on the positions only: a strong coupling's sub-iterations reuse it, and its preconditioner).
-  void update_moving_rows(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
-                          double rho0, const Vec<Dim>& gravity);
+  void update_moving_rows(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, double rho0,
+                          const Vec<Dim>& gravity);
   // The bodies (by index) whose particles hold water in or stand fixed, as a tank's walls do: a
   // container's and an obstacle's rows take the walls' impact condition, without which a shoreline on a
   // container's tilted floor blew up (docs/methods.md).

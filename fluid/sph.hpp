@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "kernel.hpp"
+#include "kernel_pairs.hpp"
 #include "neighbour_list.hpp"
 #include "particles.hpp"
 
@@ -29,10 +30,15 @@ inline void for_each_neighbour(const Particles<Dim>& p, const NeighbourList<Dim>
 
 // Laplacian pair weight (Morris et al. 1997; Cummins & Rudman 1999):
 // lap(phi)_i = sum_j a_ij (phi_j - phi_i), a_ij = -2 V F(r) r^2 / (r^2 + eta^2) >= 0, eta = 0.1 h.
+// With F = F(r) at hand (KernelPairs keeps both).
+template <int Dim>
+inline double laplacian_weight(const Kernel<Dim>& k, double volume, double r, double F) {
+  const double eta2 = 0.01 * k.h() * k.h();
+  return -2.0 * volume * F * r * r / (r * r + eta2);
+}
 template <int Dim>
 inline double laplacian_weight(const Kernel<Dim>& k, double volume, double r) {
-  const double eta2 = 0.01 * k.h() * k.h();
-  return -2.0 * volume * k.F(r) * r * r / (r * r + eta2);
+  return laplacian_weight(k, volume, r, k.F(r));
 }
 
 // The pair weight of the variable-density pressure Laplacian rho0 div(grad P / rho): 2 rho0 / (rho_i + rho_j)
@@ -74,7 +80,7 @@ Eigen::Matrix<double, Dim, Dim> correction_of(const Eigen::Matrix<double, Dim, D
 // (correction_of above; the identity for solids) from the same pass over the neighbours. With
 // water_only, whether all its neighbours are water (pressure_gradient's fit is for those alone).
 template <int Dim>
-void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
+void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const Kernel<Dim>& k,
                        std::vector<std::uint16_t>* fluid_count = nullptr,
                        std::vector<Eigen::Matrix<double, Dim, Dim>>* correction = nullptr,
                        std::vector<std::uint8_t>* water_only = nullptr) {
@@ -97,9 +103,9 @@ void summation_density(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Ke
     constexpr std::int64_t none = -2;  // solids: a body's index, or -1 for the tank's walls
     std::int64_t solid = none;
     bool between = false, water = true;
-    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r, double F, double) {
       sum += k.W(r);
-      if (correction) add_outer_product(m, -p.volume * k.F(r), xij, xij);
+      if (correction) add_outer_product(m, -p.volume * F, xij, xij);
       water = water && p.kind[j] == ParticleKind::water;
       if (is_fluid(p.kind[j])) {
         ++fluid;
@@ -165,36 +171,35 @@ inline double pair_viscosity(const Particles<Dim>& p, double nu, const std::vect
 // neighbours as water would, so its acceleration is rho0 / rho_s of the water's: the pair's forces are
 // then exactly opposite, whatever the two densities.
 template <int Dim>
-void viscous_and_gravity(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
-                         double nu, const Vec<Dim>& g, const std::vector<double>* nu_t = nullptr) {
+void viscous_and_gravity(Particles<Dim>& p, const KernelPairs<Dim>& pairs, double nu, const Vec<Dim>& g,
+                         const std::vector<double>* nu_t = nullptr) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!is_fluid(p.kind[i])) continue;
     Vec<Dim> lap = Vec<Dim>::Zero();
     const Vec<Dim>& ui = p.velocity[i];
-    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>&, double r) {
-      lap += pair_viscosity(p, nu, nu_t, i, j) * laplacian_weight(k, p.volume, r) * (p.velocity[j] - ui);
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>&, double, double, double a) {
+      lap += pair_viscosity(p, nu, nu_t, i, j) * a * (p.velocity[j] - ui);
     });
     if (p.kind[i] == ParticleKind::solid) lap *= p.mass / (p.volume * p.material_density[i]);  // rho0 / rho_s
     p.acceleration[i] = lap + g;
   }
 }
 
-// The pair term of div(u)_i = sum_j V (u_j - u_i) . grad_i W_ij.
+// The pair term of div(u)_i = sum_j V (u_j - u_i) . grad_i W_ij, with F = F(r_ij).
 template <int Dim>
-inline double divergence_term(const Particles<Dim>& p, const Kernel<Dim>& k, std::size_t i, std::size_t j,
-                              const Vec<Dim>& xij, double r) {
-  return p.volume * k.F(r) * (p.velocity[j] - p.velocity[i]).dot(xij);
+inline double divergence_term(const Particles<Dim>& p, std::size_t i, std::size_t j, const Vec<Dim>& xij, double F) {
+  return p.volume * F * (p.velocity[j] - p.velocity[i]).dot(xij);
 }
 
 // div(u)_i over the neighbours of the given kind.
 template <int Dim>
-inline double velocity_divergence(const Particles<Dim>& p, const NeighbourList<Dim>& nl,
-                                  const Kernel<Dim>& k, std::size_t i, ParticleKind over) {
+inline double velocity_divergence(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, std::size_t i,
+                                  ParticleKind over) {
   double div = 0;
-  for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
-    if (p.kind[j] == over) div += divergence_term(p, k, i, j, xij, r);
+  for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double F, double) {
+    if (p.kind[j] == over) div += divergence_term(p, i, j, xij, F);
   });
   return div;
 }
@@ -215,7 +220,7 @@ inline double velocity_divergence(const Particles<Dim>& p, const NeighbourList<D
 // sum_j P_j grad W_ij and sum_j grad W_ij, and the fit's moments. `water_only`: whether all of i's
 // neighbours are water (summation_density's pass tells), so that the others gather no fit.
 template <int Dim>
-inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
+inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, const Kernel<Dim>& k,
                                   const Eigen::Matrix<double, Dim, Dim>& L, std::size_t i, bool water_only) {
   using M = Eigen::Matrix<double, Dim + 1, Dim + 1>;
   using V1 = Eigen::Matrix<double, Dim + 1, 1>;
@@ -227,8 +232,8 @@ inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const NeighbourList<D
   rhs[0] = w0 * Pi;
   // a free-surface particle keeps its Dirichlet value, one by a wall or a body its P_i: no fit to gather
   const bool fit = water_only && !p.free_surface[i];
-  for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
-    const Vec<Dim> g = k.F(r) * xij;
+  for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r, double F, double) {
+    const Vec<Dim> g = F * xij;
     pressure_sum += p.pressure[j] * g;
     kernel_sum += g;
     if (!fit) return;

@@ -1,6 +1,7 @@
 // A regular block of water particles for operator tests.
 #pragma once
 #include "kernel.hpp"
+#include "kernel_pairs.hpp"
 #include "neighbour_list.hpp"
 #include "particles.hpp"
 #include "tank.hpp"
@@ -12,6 +13,7 @@ struct Lattice {
   Kernel<Dim> kernel;
   Particles<Dim> particles;
   NeighbourList<Dim> neighbours;
+  KernelPairs<Dim> pairs;  // of the lattice, which does not move
   double dx;
 
   Lattice(KernelType type, int n, double dx_, double ratio = 1.3)
@@ -23,6 +25,7 @@ struct Lattice {
     particles.mass = 1000.0 / lattice_kernel_sum(kernel, dx);
     particles.volume = particles.mass / 1000.0;
     neighbours.rebuild(particles);
+    pairs.build(particles, neighbours, kernel);
   }
   // The particle nearest the block's centre: its support lies inside the block.
   std::size_t centre() const {

@@ -25,10 +25,10 @@ void check_linear_field(KernelType type) {
   A(Dim - 1, Dim - 1) = -0.7;
   for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] = A * p.position[i];
   std::vector<Mat> correction;
-  summation_density(p, L.neighbours, L.kernel, nullptr, &correction);  // and the gradient correction
+  summation_density(p, L.pairs, L.kernel, nullptr, &correction);  // and the gradient correction
   std::vector<double> nu_t;
   const double cs = 0.12;
-  const double largest = smagorinsky_viscosity(p, L.neighbours, L.kernel, correction, cs, L.dx, nu_t);
+  const double largest = smagorinsky_viscosity(p, L.pairs, correction, cs, L.dx, nu_t);
   const Mat S = 0.5 * (A + A.transpose());
   const double expected = (cs * L.dx) * (cs * L.dx) * std::sqrt(2.0 * S.squaredNorm());
   // the bulk and the faces, where the surface cuts the support (the corrected gradient is exact there);
@@ -63,11 +63,11 @@ TEST_CASE("the viscous term with an eddy viscosity keeps the water's momentum", 
     p.velocity[i] = Vec<2>(std::sin(900 * x[0] + 300 * x[1]), std::cos(700 * x[1] - 200 * x[0]));
   }
   std::vector<Eigen::Matrix2d> correction;
-  summation_density(p, L.neighbours, L.kernel, nullptr, &correction);  // and the gradient correction
+  summation_density(p, L.pairs, L.kernel, nullptr, &correction);  // and the gradient correction
   std::vector<double> nu_t;
-  const double largest = smagorinsky_viscosity(p, L.neighbours, L.kernel, correction, 0.12, L.dx, nu_t);
+  const double largest = smagorinsky_viscosity(p, L.pairs, correction, 0.12, L.dx, nu_t);
   REQUIRE(largest > 1e-5);
-  viscous_and_gravity(p, L.neighbours, L.kernel, 1e-6, Vec<2>::Zero().eval(), &nu_t);
+  viscous_and_gravity(p, L.pairs, 1e-6, Vec<2>::Zero().eval(), &nu_t);
   Vec<2> total = Vec<2>::Zero();
   double scale = 0;
   for (std::size_t i = 0; i < p.size(); ++i) total += p.acceleration[i], scale += p.acceleration[i].norm();

@@ -4,6 +4,10 @@
 #include "lattice.hpp"
 #include "sph.hpp"
 
+#include <array>
+#include <cmath>
+#include <vector>
+
 using namespace flotsam;
 using flotsam::test::Lattice;
 
@@ -53,7 +57,7 @@ template <int Dim>
 void check_operators(KernelType type) {
   Lattice<Dim> L(type, Dim == 2 ? 16 : 10, 0.01);
   auto& p = L.particles;
-  summation_density(p, L.neighbours, L.kernel);
+  summation_density(p, L.pairs, L.kernel);
   const std::size_t c = L.centre();
   CHECK(p.density[c] == Approx(1000.0).epsilon(1e-9));
 
@@ -75,13 +79,45 @@ void check_operators(KernelType type) {
   A(0, Dim - 1) = -0.4;
   A(Dim - 1, Dim - 1) = 1.9;
   for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] = A * p.position[i];
-  CHECK(velocity_divergence(p, L.neighbours, L.kernel, c, ParticleKind::water) == Approx(A.trace()).epsilon(0.05));
+  CHECK(velocity_divergence(p, L.pairs, c, ParticleKind::water) == Approx(A.trace()).epsilon(0.05));
   double lap = 0;
   const Vec<Dim> xc = p.position[c];
   for_each_neighbour(p, L.neighbours, c, [&](std::uint32_t j, const Vec<Dim>&, double r) {
     lap += laplacian_weight(L.kernel, p.volume, r) * 0.5 * (p.position[j].squaredNorm() - xc.squaredNorm());
   });
   CHECK(lap == Approx(double(Dim)).epsilon(0.05));
+}
+
+// The kernel pairs hold what the pair loops computed for themselves: the same neighbours inside the
+// support, in the list's order, with the same r, F(r) and Laplacian weight to the last bit.
+template <int Dim>
+void check_kernel_pairs() {
+  Lattice<Dim> L(KernelType::cubic_spline, Dim == 2 ? 12 : 7, 0.01);
+  auto& p = L.particles;
+  for (std::size_t i = 0; i < p.size(); ++i)  // off the lattice: distances of every kind
+    for (int d = 0; d < Dim; ++d) p.position[i][d] += 0.003 * std::sin(1.7 * i + 2.3 * d);
+  L.neighbours.rebuild(p);
+  KernelPairs<Dim> pairs;
+  pairs.build(p, L.neighbours, L.kernel);
+  std::size_t total = 0, mismatched = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    std::vector<std::array<double, 4>> expected, got;
+    for_each_neighbour(p, L.neighbours, i, [&](std::uint32_t j, const Vec<Dim>&, double r) {
+      expected.push_back({double(j), r, L.kernel.F(r), laplacian_weight(L.kernel, p.volume, r)});
+    });
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>&, double r, double F, double lap) {
+      got.push_back({double(j), r, F, lap});
+    });
+    total += got.size();
+    mismatched += expected != got;
+  }
+  CHECK(total > p.size() * (Dim == 2 ? 15 : 40));  // most of the full support's 20 (2D) or 72 (3D)
+  CHECK(mismatched == 0);
+}
+
+TEST_CASE("the kernel pairs are the pair loops' own neighbours and values", "[operators]") {
+  check_kernel_pairs<2>();
+  check_kernel_pairs<3>();
 }
 
 TEST_CASE("SPH divergence, Laplacian and gradient moments on a lattice", "[operators]") {

@@ -28,12 +28,14 @@ void check_solvers() {
   p.volume = p.mass / 1000.0;
   NeighbourList<Dim> nl(k.support(), 0.3 * k.h());
   nl.rebuild(p);
-  summation_density(p, nl, k);
+  KernelPairs<Dim> pairs;
+  pairs.build(p, nl, k);
+  summation_density(p, pairs, k);
   mark_free_surface(p, 1000.0, 0.95);
   Vec<Dim> g = Vec<Dim>::Zero();
   g[Dim - 1] = -9.81;
   PressurePoisson<Dim> ppe;
-  ppe.assemble(p, nl, k, 1e-3, 1000.0, 0.01, g);
+  ppe.assemble(p, pairs, 1e-3, 1000.0, 0.01, g);
   const SystemMatrix& A = ppe.matrix();
   REQUIRE(A.rows > 100);
   // symmetry: every (i, j, v) has its (j, i, v)

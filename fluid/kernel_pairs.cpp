@@ -1,0 +1,44 @@
+#include "kernel_pairs.hpp"
+
+#include <cmath>
+
+#include "sph.hpp"
+
+namespace flotsam {
+
+template <int Dim>
+void KernelPairs<Dim>::build(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k) {
+  const std::size_t n = p.size();
+  start_.resize(n + 1);
+  count_.resize(n);
+  capacity_ = nl.capacity();
+  // room for every candidate: one pass, no counting first (the skin's candidates are a quarter in 3D)
+  start_[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + nl.of(i).size();
+  const std::size_t room = start_[n];
+  if (j_.size() < room) {  // grows rarely, with headroom: the wetted walls' lists grow step by step
+    const std::size_t grown = room + room / 4;
+    j_.resize(grown), r_.resize(grown), F_.resize(grown), lap_.resize(grown);
+  }
+  const double s2 = nl.support() * nl.support();
+  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t i = 0; i < count; ++i) {
+    const Vec<Dim>& xi = p.position[i];
+    std::size_t c = start_[i];
+    for (std::uint32_t j : nl.of(i)) {  // as for_each_neighbour: the same r to the last bit
+      const double r2 = (xi - p.position[j]).squaredNorm();
+      if (r2 >= s2) continue;
+      const double r = std::sqrt(r2);
+      const double F = k.F(r);
+      j_[c] = j, r_[c] = r, F_[c] = F, lap_[c] = laplacian_weight(k, p.volume, r, F);
+      ++c;
+    }
+    count_[i] = static_cast<std::uint32_t>(c - start_[i]);
+  }
+}
+
+template class KernelPairs<2>;
+template class KernelPairs<3>;
+
+}  // namespace flotsam
