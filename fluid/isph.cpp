@@ -163,6 +163,41 @@ void Isph<Dim>::advance(double dt) {
   // impermeability u.n >= u_w.n is imposed directly once they are closer to the wall surface than the
   // first row of water at rest (dx / 2), i.e. the Neumann condition where no pressure is solved.
   const double dx = dx_;
+  // The water that runs into a wall of this kind ends at the wall's normal velocity; against a body the
+  // meeting is inelastic between the two: the water and the body end at one normal velocity, the water
+  // keeping s = M / (M + m_c) of its relative normal velocity's loss and the body taking the rest of
+  // the momentum, where m_c is the water running into the body this step (a tank wall: s = 1; water
+  // trapped in a gap between the body and another solid, on the surface by its few neighbours rather
+  // than by its density, meets both and keeps s = 1, as before: a heavy circle on the floor rolled
+  // twice as far with it counted). With the
+  // whole loss handed to the body after its coupled solve, a body lighter than the water at its
+  // waterline took an impulse larger than its own momentum every step: a light cube in 3D (five
+  // particles across, its waterline 20 particles of 8 g against its 50 g) grew a sign-alternating
+  // rocking 16-fold a step and blew up in 11 steps (docs/stability.md).
+  const std::size_t nb = par_.body_masses.size();
+  const double surface = par_.beta * par_.rho0;  // below it, the water's own surface (not trapped)
+  contacts_.assign(nb, 0);
+  if (par_.body_reactions && nb > 0) {
+#pragma omp parallel
+    {
+      std::vector<std::uint32_t> mine(nb, 0);  // one body's contacts per water particle, counted once
+      std::vector<std::int64_t> seen(nb, -1);
+#pragma omp for schedule(dynamic, 256) nowait
+      for (std::ptrdiff_t i = 0; i < n; ++i) {
+        if (p_.kind[i] != ParticleKind::water || !p_.free_surface[i] || p_.density[i] >= surface) continue;
+        const Vec<Dim> u = p_.velocity[i] + dt * pressure_acceleration_[i];
+        for_each_neighbour(p_, neighbours_, i, [&](std::uint32_t j, const Vec<Dim>& xij, double) {
+          if (p_.kind[j] != ParticleKind::body || seen[p_.body[j]] == i) return;
+          const Vec<Dim>& nw = p_.normal[j];
+          if (nw.dot(xij) - 0.5 * dx >= 0.5 * dx || (u - p_.velocity[j]).dot(nw) >= 0) return;
+          seen[p_.body[j]] = i;
+          ++mine[p_.body[j]];
+        });
+      }
+#pragma omp critical
+      for (std::size_t b = 0; b < nb; ++b) contacts_[b] += mine[b];
+    }
+  }
   // A passive solid's particles take the projected velocity too (their body then makes it rigid and moves
   // them: bodies/passive_solid.hpp); being fluid to the projection, they are not walls to the water here.
 #pragma omp parallel for schedule(dynamic, 256)
@@ -177,13 +212,16 @@ void Isph<Dim>::advance(double dt) {
         const Vec<Dim>& nw = p_.normal[j];
         if (nw.dot(xij) - 0.5 * dx >= 0.5 * dx) return;  // farther from this wall's surface than dx / 2
         const double un = (p_.velocity[i] - p_.velocity[j]).dot(nw);
-        if (un < 0) {
+        if (un >= 0) return;
+        if (!par_.body_reactions || p_.kind[j] != ParticleKind::body) {
           p_.velocity[i] -= un * nw;
-          if (par_.body_reactions && p_.kind[j] == ParticleKind::body) {  // the body took that momentum
-            reaction_[i] += p_.mass * un / dt * nw;
-            reaction_body_[i] = p_.body[j];
-          }
+          return;
         }
+        const double M = par_.body_masses[p_.body[j]];  // an obstacle's is infinite: s = 1
+        const double s = std::isinf(M) || p_.density[i] >= surface ? 1.0 : M / (M + p_.mass * contacts_[p_.body[j]]);
+        p_.velocity[i] -= s * un * nw;
+        reaction_[i] += p_.mass * s * un / dt * nw;  // what the water lost, the body took
+        reaction_body_[i] = p_.body[j];
       });
     }
     p_.position[i] += dt * p_.velocity[i];

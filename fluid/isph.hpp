@@ -35,6 +35,9 @@ struct IsphParameters {
   double smagorinsky = 0;  // C_s of the eddy viscosity (eddy_viscosity.hpp); 0: none
   bool body_reactions = false;  // record the water's force on the body particles (moving boundaries)
   std::vector<std::uint8_t> walled_bodies;  // per body: 1 for a container or an obstacle (PressurePoisson::set_walled_bodies)
+  // per body: its mass, kg (2D: per metre of depth, as a water particle's; an obstacle: infinite), the
+  // share of the free-surface impermeability's impulse it takes (Isph::advance)
+  std::vector<double> body_masses;
 };
 
 template <int Dim>
@@ -89,6 +92,7 @@ class Isph {
   std::vector<std::uint8_t> water_only_;  // per particle: all its neighbours are water (summation_density)
   std::vector<Vec<Dim>> reaction_, viscous_reaction_, pressure_acceleration_;
   std::vector<std::int32_t> reaction_body_;
+  std::vector<std::uint32_t> contacts_;  // per body: free-surface water particles that ran into it this step
   std::vector<double> nu_t_;  // eddy viscosity per particle, m^2/s
   double largest_nu_t_ = 0;
   const std::vector<double>* eddy() const { return par_.smagorinsky > 0 ? &nu_t_ : nullptr; }  // null: none

@@ -211,6 +211,10 @@ Simulation<Dim>::Simulation(const Scene& scene)
     par.body_reactions = bullet;
     for (const auto& b : scene.bodies) par.walled_bodies.push_back(b.shape == "container");
     par.walled_bodies.resize(scene.bodies.size() + scene.obstacles.size(), 1);  // obstacles are walls
+    if (bodies_)
+      for (const auto& b : bodies_->bodies())
+        par.body_masses.push_back(b.input.obstacle ? std::numeric_limits<double>::infinity()
+                                                   : b.mass / (Dim == 2 ? scene.depth : 1.0));
     isph_ = std::make_unique<Isph<Dim>>(particles_, kernel_, par, skin);
     assemble_isph_stages();
     // Density and free surface of the initial state, for frame 0.

@@ -359,3 +359,33 @@ TEST_CASE("water and a body keep their total momentum to the gradient's accuracy
   CHECK((p0 - pb).norm() > 0.3 * p0.norm());       // a real exchange: the water took much of it
   CHECK((pw + pb - p0).norm() < 0.06 * p0.norm());  // lost to the gradient's error, measured 4.4 %
 }
+
+// The light cube of the stability suite (scenes/stability/density_ratio_3d.yaml at a density ratio of
+// 0.05: 50 g, five particles across, its waterline some 20 water particles of 8 g). The water that runs
+// into it at the free surface meets it inelastically (Isph::advance); handed the whole impulse after
+// its coupled solve, it rocked with a sign-alternating angular velocity sixteen times larger each step
+// and the run stopped at step 11 with 175 % more energy. Now it floats: the energy within a few percent.
+TEST_CASE("a cube twenty times lighter than water floats in 3D with the strong coupling", "[bodies][stability]") {
+  const char* text = R"(name: light-cube
+dimension: 3
+fluid: { model: isph, spacing: 0.02 }
+time: { end: 0.1 }
+tank: { size: [0.5, 0.5, 0.5] }
+water:
+  - box: { min: [0, 0, 0], max: [0.5, 0.5, 0.3] }
+bodies:
+  - { name: box, shape: { box: [0.1, 0.1, 0.1] }, density: 50, position: [0.25, 0.25, 0.3] }
+)";
+  // Released at half its height in the water, ten times its weight in buoyancy throws it out at
+  // 1.3 m/s; the exit sets it turning (up to 93 rad/s for a few steps at 0.015 s, five particles across
+  // against the water's impulses), and it leaves the water turning at 4-5 rad/s.
+  Simulation<3> sim(load_scene_text(text, "light_cube.yaml"));
+  double late_turn = 0;
+  while (sim.time() < 0.1 - 1e-12) {
+    sim.step();
+    if (sim.time() > 0.05) late_turn = std::max(late_turn, sim.bodies()->bodies()[0].state.angular_velocity.norm());
+  }
+  INFO("energy gain " << sim.energy_gain() << ", fastest turn after 0.05 s " << late_turn << " rad/s");
+  CHECK(sim.energy_gain() < 0.05);
+  CHECK(late_turn < 10.0);  // before: 184 rad/s at step 10, growing sixteen-fold a step
+}
