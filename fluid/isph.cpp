@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
 
@@ -163,39 +164,36 @@ void Isph<Dim>::advance(double dt) {
   // impermeability u.n >= u_w.n is imposed directly once they are closer to the wall surface than the
   // first row of water at rest (dx / 2), i.e. the Neumann condition where no pressure is solved.
   const double dx = dx_;
-  // The water that runs into a wall of this kind ends at the wall's normal velocity; against a body the
-  // meeting is inelastic between the two: the water and the body end at one normal velocity, the water
-  // keeping s = M / (M + m_c) of its relative normal velocity's loss and the body taking the rest of
-  // the momentum, where m_c is the water running into the body this step (a tank wall: s = 1; water
-  // trapped in a gap between the body and another solid, on the surface by its few neighbours rather
-  // than by its density, meets both and keeps s = 1, as before: a heavy circle on the floor rolled
-  // twice as far with it counted). With the
-  // whole loss handed to the body after its coupled solve, a body lighter than the water at its
-  // waterline took an impulse larger than its own momentum every step: a light cube in 3D (five
-  // particles across, its waterline 20 particles of 8 g against its 50 g) grew a sign-alternating
-  // rocking 16-fold a step and blew up in 11 steps (docs/stability.md).
-  const std::size_t nb = par_.body_masses.size();
-  const double surface = par_.beta * par_.rho0;  // below it, the water's own surface (not trapped)
-  contacts_.assign(nb, 0);
-  if (par_.body_reactions && nb > 0) {
-#pragma omp parallel
-    {
-      std::vector<std::uint32_t> mine(nb, 0);  // one body's contacts per water particle, counted once
-      std::vector<std::int64_t> seen(nb, -1);
-#pragma omp for schedule(dynamic, 256) nowait
-      for (std::ptrdiff_t i = 0; i < n; ++i) {
-        if (p_.kind[i] != ParticleKind::water || !p_.free_surface[i] || p_.density[i] >= surface) continue;
-        const Vec<Dim> u = p_.velocity[i] + dt * pressure_acceleration_[i];
-        for_each_neighbour(p_, neighbours_, i, [&](std::uint32_t j, const Vec<Dim>& xij, double) {
-          if (p_.kind[j] != ParticleKind::body || seen[p_.body[j]] == i) return;
-          const Vec<Dim>& nw = p_.normal[j];
-          if (nw.dot(xij) - 0.5 * dx >= 0.5 * dx || (u - p_.velocity[j]).dot(nw) >= 0) return;
-          seen[p_.body[j]] = i;
-          ++mine[p_.body[j]];
-        });
-      }
-#pragma omp critical
-      for (std::size_t b = 0; b < nb; ++b) contacts_[b] += mine[b];
+  // The water's lost momentum goes to the body it ran into. Of the surface water running into a body
+  // of mass M this step, m_c in all, each particle loses s of its relative normal velocity and the body
+  // takes that momentum: s = M / (M + m_c) (an inelastic meeting, both ending at one normal velocity)
+  // where the water outweighs the body, s = M / (M + m_c^2 / M) -> 1 where the body is much heavier,
+  // continuous at m_c = M. With s = 1 a body lighter than the water at its waterline took back more
+  // than its own momentum each step after its coupled solve: a light cube in 3D (its waterline some 20
+  // particles of 8 g against its 50 g) rocked sixteen-fold a step and blew up in 11 steps. The plain
+  // inelastic share for heavy bodies too made a falling 20000 kg/m³ box's explicit run gain 39.5 % at
+  // 0.29 s; with s -> 1 it gains 2.69 %, as before. Obstacles are walls: s = 1 (docs/stability.md).
+  auto meets_inelastically = [&](std::uint32_t j) {
+    return par_.body_reactions && p_.kind[j] == ParticleKind::body && !std::isinf(par_.body_masses[p_.body[j]]);
+  };
+  contacts_.assign(par_.body_masses.size(), 0);
+  if (par_.body_reactions) {
+#pragma omp parallel for schedule(dynamic, 256)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      if (p_.kind[i] != ParticleKind::water || !p_.free_surface[i]) continue;
+      const Vec<Dim> u = p_.velocity[i] + dt * pressure_acceleration_[i];  // as the loop below sees it
+      std::int32_t counted[4] = {-1, -1, -1, -1};  // the bodies this particle runs into, each once
+      for_each_neighbour(p_, neighbours_, i, [&](std::uint32_t j, const Vec<Dim>& xij, double) {
+        if (!meets_inelastically(j)) return;
+        const Vec<Dim>& nw = p_.normal[j];
+        if (nw.dot(xij) - 0.5 * dx >= 0.5 * dx || (u - p_.velocity[j]).dot(nw) >= 0) return;
+        const std::int32_t b = p_.body[j];
+        int k = 0;
+        while (k < 4 && counted[k] >= 0 && counted[k] != b) ++k;
+        if (k < 4 && counted[k] == b) return;
+        if (k < 4) counted[k] = b;
+        std::atomic_ref<std::uint32_t>(contacts_[b]).fetch_add(1, std::memory_order_relaxed);
+      });
     }
   }
   // A passive solid's particles take the projected velocity too (their body then makes it rigid and moves
@@ -213,15 +211,16 @@ void Isph<Dim>::advance(double dt) {
         if (nw.dot(xij) - 0.5 * dx >= 0.5 * dx) return;  // farther from this wall's surface than dx / 2
         const double un = (p_.velocity[i] - p_.velocity[j]).dot(nw);
         if (un >= 0) return;
-        if (!par_.body_reactions || p_.kind[j] != ParticleKind::body) {
-          p_.velocity[i] -= un * nw;
-          return;
+        double s = 1;
+        if (meets_inelastically(j)) {
+          const double M = par_.body_masses[p_.body[j]], m_c = p_.mass * contacts_[p_.body[j]];
+          s = M / (M + m_c * std::min(1.0, m_c / M));
         }
-        const double M = par_.body_masses[p_.body[j]];  // an obstacle's is infinite: s = 1
-        const double s = std::isinf(M) || p_.density[i] >= surface ? 1.0 : M / (M + p_.mass * contacts_[p_.body[j]]);
         p_.velocity[i] -= s * un * nw;
-        reaction_[i] += p_.mass * s * un / dt * nw;  // what the water lost, the body took
-        reaction_body_[i] = p_.body[j];
+        if (par_.body_reactions && p_.kind[j] == ParticleKind::body) {  // what the water lost, the body took
+          reaction_[i] += p_.mass * s * un / dt * nw;
+          reaction_body_[i] = p_.body[j];
+        }
       });
     }
     p_.position[i] += dt * p_.velocity[i];

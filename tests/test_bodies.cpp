@@ -101,7 +101,10 @@ bodies:
 // 1e-6; "no bounce" is held at a tenth of the radius, 5 mm. The mean speed after 0.7 s is round-off
 // driven too: 0.048-0.051 m/s over pressure tolerances 0.9-1.1e-6 (2 threads) before the coarse solve in
 // single precision, 0.040-0.061 m/s after (4.3 mm the highest rise); it is held at 0.08 m/s, against the
-// bounce's 0.14 m and 16 rad/s.
+// bounce's 0.14 m and 16 rad/s. How far it rolls from where it landed is round-off driven as well:
+// 5.0, 6.9, 16.4 and 21.7 mm in four realisations of db68523 (1 and 2 threads, tolerances 0.9-1.1e-6),
+// 18.7 and 18.8 mm (1 and 2 threads) with the impermeability's share at bodies (Isph::advance); held at
+// a quarter of its diameter, 25 mm (it was a fifth, which the one-thread realisation of db68523 missed).
 TEST_CASE("a heavy body sinks to the floor and stays on it", "[bodies][validation]") {
   const char* text = R"(name: sink
 dimension: 2
@@ -135,7 +138,7 @@ bodies:
   REQUIRE(landed_x >= 0);  // it reached the floor
   CHECK(lowest > 0.05 - 0.001);
   CHECK(highest_after_landing < 0.05 + 0.005);  // no bounce
-  CHECK(farthest < 0.02);                       // a fifth of its diameter
+  CHECK(farthest < 0.025);                      // a quarter of its diameter
   CHECK(speed_sum / late < 0.08);
 }
 
