@@ -176,6 +176,13 @@ void Isph<Dim>::advance(double dt) {
   auto meets_inelastically = [&](std::uint32_t j) {
     return par_.body_reactions && p_.kind[j] == ParticleKind::body && !std::isinf(par_.body_masses[p_.body[j]]);
   };
+  // water of velocity u at x_i - x_j = xij runs into the wall particle j: within dx / 2 of its surface
+  // and approaching it; the relative normal velocity (negative), else 0
+  auto approach = [&](const Vec<Dim>& u, std::uint32_t j, const Vec<Dim>& xij) {
+    const Vec<Dim>& nw = p_.normal[j];
+    if (nw.dot(xij) - 0.5 * dx >= 0.5 * dx) return 0.0;
+    return std::min((u - p_.velocity[j]).dot(nw), 0.0);
+  };
   contacts_.assign(par_.body_masses.size(), 0);
   if (par_.body_reactions) {
 #pragma omp parallel for schedule(dynamic, 256)
@@ -184,9 +191,7 @@ void Isph<Dim>::advance(double dt) {
       const Vec<Dim> u = p_.velocity[i] + dt * pressure_acceleration_[i];  // as the loop below sees it
       std::int32_t counted[4] = {-1, -1, -1, -1};  // the bodies this particle runs into, each once
       for_each_neighbour(p_, neighbours_, i, [&](std::uint32_t j, const Vec<Dim>& xij, double) {
-        if (!meets_inelastically(j)) return;
-        const Vec<Dim>& nw = p_.normal[j];
-        if (nw.dot(xij) - 0.5 * dx >= 0.5 * dx || (u - p_.velocity[j]).dot(nw) >= 0) return;
+        if (!meets_inelastically(j) || approach(u, j, xij) == 0) return;
         const std::int32_t b = p_.body[j];
         int k = 0;
         while (k < 4 && counted[k] >= 0 && counted[k] != b) ++k;
@@ -207,10 +212,9 @@ void Isph<Dim>::advance(double dt) {
       // every wall within reach counts: in a corner, both walls' normals (and the corner diagonal)
       for_each_neighbour(p_, neighbours_, i, [&](std::uint32_t j, const Vec<Dim>& xij, double) {
         if (is_fluid(p_.kind[j])) return;
+        const double un = approach(p_.velocity[i], j, xij);
+        if (un == 0) return;
         const Vec<Dim>& nw = p_.normal[j];
-        if (nw.dot(xij) - 0.5 * dx >= 0.5 * dx) return;  // farther from this wall's surface than dx / 2
-        const double un = (p_.velocity[i] - p_.velocity[j]).dot(nw);
-        if (un >= 0) return;
         double s = 1;
         if (meets_inelastically(j)) {
           const double M = par_.body_masses[p_.body[j]], m_c = p_.mass * contacts_[p_.body[j]];

@@ -723,17 +723,28 @@ void Simulation<Dim>::watch_energy() {
       steps_, time_, 100 * gain, energy_scale_, culprit, advice, step_keys(scene_)));
 }
 
+namespace {
+// sum over the water particles of e(i), in one parallel pass (the energies below)
+template <int Dim, class E>
+double sum_over_water(const Particles<Dim>& p, E&& e) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  double sum = 0;
+#pragma omp parallel for schedule(static) reduction(+ : sum)
+  for (std::ptrdiff_t i = 0; i < n; ++i)
+    if (p.kind[i] == ParticleKind::water) sum += e(i);
+  return sum;
+}
+}  // namespace
+
 template <int Dim>
 double Simulation<Dim>::water_energy() const {
   // one pass: kinetic and potential together, the whole depth in 2D
   const auto& p = particles_;
   const Vec<Dim> g = to_vec<Dim>(scene_.gravity);
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  double e = 0;
-#pragma omp parallel for schedule(static) reduction(+ : e)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (p.kind[i] == ParticleKind::water) e += p.mass * (0.5 * p.velocity[i].squaredNorm() - g.dot(p.position[i]));
-  return e * (Dim == 2 ? scene_.depth : 1.0);
+  return sum_over_water(p, [&](std::ptrdiff_t i) {
+           return p.mass * (0.5 * p.velocity[i].squaredNorm() - g.dot(p.position[i]));
+         }) *
+         (Dim == 2 ? scene_.depth : 1.0);
 }
 
 template <int Dim>
@@ -811,24 +822,14 @@ double Simulation<Dim>::water_volume() const {
 template <int Dim>
 double Simulation<Dim>::kinetic_energy() const {
   const auto& p = particles_;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  double e = 0;
-#pragma omp parallel for schedule(static) reduction(+ : e)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (p.kind[i] == ParticleKind::water) e += 0.5 * p.mass * p.velocity[i].squaredNorm();
-  return e;
+  return sum_over_water(p, [&](std::ptrdiff_t i) { return 0.5 * p.mass * p.velocity[i].squaredNorm(); });
 }
 
 template <int Dim>
 double Simulation<Dim>::potential_energy() const {
   const auto& p = particles_;
   const Vec<Dim> g = to_vec<Dim>(scene_.gravity);
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  double e = 0;
-#pragma omp parallel for schedule(static) reduction(+ : e)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (p.kind[i] == ParticleKind::water) e -= p.mass * g.dot(p.position[i]);
-  return e;
+  return sum_over_water(p, [&](std::ptrdiff_t i) { return -p.mass * g.dot(p.position[i]); });
 }
 
 template class Simulation<2>;
