@@ -54,6 +54,30 @@ class Kernel {
     return -sigma_h_ * 5.0 * q * t * t * t;
   }
 
+  // W(r) and F(r) together, the same values as W and F: one branch on q for both (the pair loops that
+  // need both take the branch once; it is mispredicted for the pairs nearer than h).
+  void W_and_F(double r, double& w, double& f) const {
+    if (r >= 2.0 * h_) {
+      w = f = 0.0;
+      return;
+    }
+    const double q = r * inv_h_;
+    if (type_ == KernelType::cubic_spline) {
+      if (q < 1.0) {
+        w = sigma_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+        f = sigma_h2_ * (-3.0 + 2.25 * q);
+        return;
+      }
+      const double t = 2.0 - q;
+      w = sigma_ * 0.25 * t * t * t;
+      f = -sigma_h2_ * 0.75 * t * t / q;
+      return;
+    }
+    const double t = 1.0 - 0.5 * q;
+    w = sigma_ * t * t * t * t * (2.0 * q + 1.0);
+    f = -sigma_h2_ * 5.0 * t * t * t;
+  }
+
   // dW/dr / r, finite at r -> 0; the gradient is grad_i W_ij = F(r) * (x_i - x_j).
   double F(double r) const {
     if (r >= 2.0 * h_) return 0.0;  // exactly at the support's edge, where r * (1/h) may round below 2

@@ -18,7 +18,7 @@ void KernelPairs<Dim>::build(const Particles<Dim>& p, const NeighbourList<Dim>& 
   const std::size_t room = start_[n];
   if (j_.size() < room) {  // grows rarely, with headroom: the wetted walls' lists grow step by step
     const std::size_t grown = room + room / 4;
-    j_.resize(grown), r_.resize(grown), F_.resize(grown), lap_.resize(grown);
+    j_.resize(grown), W_.resize(grown), F_.resize(grown), lap_.resize(grown);
   }
   const double s2 = nl.support() * nl.support();
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
@@ -30,8 +30,9 @@ void KernelPairs<Dim>::build(const Particles<Dim>& p, const NeighbourList<Dim>& 
       const double r2 = (xi - p.position[j]).squaredNorm();
       if (r2 >= s2) continue;
       const double r = std::sqrt(r2);
-      const double F = k.F(r);
-      j_[c] = j, r_[c] = r, F_[c] = F, lap_[c] = laplacian_weight(k, p.volume, r, F);
+      double W, F;
+      k.W_and_F(r, W, F);
+      j_[c] = j, W_[c] = W, F_[c] = F, lap_[c] = laplacian_weight(k, p.volume, r, F);
       ++c;
     }
     count_[i] = static_cast<std::uint32_t>(c - start_[i]);

@@ -1,5 +1,5 @@
-// The pairs strictly inside the kernel support at the current positions, each with its distance r,
-// F(r) = (dW/dr) / r and the Laplacian weight, evaluated once per step. The incompressible step reads
+// The pairs strictly inside the kernel support at the current positions, each with its kernel value
+// W(r), F(r) = (dW/dr) / r and the Laplacian weight, evaluated once per step. The incompressible step reads
 // them in some ten passes between the summation density and the corrector, over unchanged positions;
 // computed in every pass, the square root and the two divisions of a pair bounded those passes (the
 // divider, not memory, was their limit in 3D). The Verlet list keeps its skin for the next steps.
@@ -23,7 +23,7 @@ class KernelPairs {
   std::size_t begin(std::size_t i) const { return start_[i]; }
   std::size_t end(std::size_t i) const { return start_[i] + count_[i]; }
   std::uint32_t neighbour(std::size_t c) const { return j_[c]; }
-  double r(std::size_t c) const { return r_[c]; }
+  double W(std::size_t c) const { return W_[c]; }
   double F(std::size_t c) const { return F_[c]; }
   double laplacian(std::size_t c) const { return lap_[c]; }  // laplacian_weight(k, V, r) of sph.hpp
 
@@ -31,10 +31,10 @@ class KernelPairs {
   std::size_t capacity_ = 0;
   std::vector<std::size_t> start_;  // per particle: its first pair; room for all its candidates
   std::vector<std::uint32_t> count_, j_;
-  std::vector<double> r_, F_, lap_;
+  std::vector<double> W_, F_, lap_;
 };
 
-// Calls f(j, x_ij, r, F, lap) for every neighbour j of i strictly inside the kernel support. x_ij from
+// Calls f(j, x_ij, W, F, lap) for every neighbour j of i strictly inside the kernel support. x_ij from
 // the positions, which must be those the pairs were built at.
 template <int Dim, class Fn>
 inline void for_each_pair(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, std::size_t i, Fn&& f) {
@@ -42,7 +42,7 @@ inline void for_each_pair(const Particles<Dim>& p, const KernelPairs<Dim>& pairs
   for (std::size_t c = pairs.begin(i), e = pairs.end(i); c < e; ++c) {
     const std::uint32_t j = pairs.neighbour(c);
     const Vec<Dim> xij = xi - p.position[j];
-    f(j, xij, pairs.r(c), pairs.F(c), pairs.laplacian(c));
+    f(j, xij, pairs.W(c), pairs.F(c), pairs.laplacian(c));
   }
 }
 

@@ -39,8 +39,10 @@ void ParticleShifting<Dim>::apply(Particles<Dim>& p, const NeighbourList<Dim>& n
     const Vec<Dim>& ui = p.velocity[i];
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
       // the (1 + 0.2 (W / W(dx))^4) factor of Lind et al. keeps pairs from closing up (tensile correction)
-      const double w = k.W(r) / w_dx;
-      const Vec<Dim> g = k.F(r) * xij;
+      double W, F;
+      k.W_and_F(r, W, F);
+      const double w = W / w_dx;
+      const Vec<Dim> g = F * xij;
       gradC += p.volume * (1.0 + 0.2 * w * w * w * w) * g;
       if (p.kind[j] == ParticleKind::water) add_outer_product(grad_u, p.volume, Vec<Dim>(p.velocity[j] - ui), g);
     });

@@ -103,9 +103,9 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
     constexpr std::int64_t none = -2;  // solids: a body's index, or -1 for the tank's walls
     std::int64_t solid = none;
     bool between = false, water = true;
-    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r, double F, double) {
-      sum += k.W(r);
-      if (correction) add_outer_product(m, -p.volume * F, xij, xij);
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double W, double F, double) {
+      sum += W;
+      if (correction) add_symmetric_outer_product(m, -p.volume * F, xij);
       water = water && p.kind[j] == ParticleKind::water;
       if (is_fluid(p.kind[j])) {
         ++fluid;
@@ -116,7 +116,10 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
       else between = between || id != solid;
     });
     p.density[i] = p.mass * sum;
-    if (correction) (*correction)[i] = correction_of<Dim>(m);
+    if (correction) {
+      mirror_lower(m);
+      (*correction)[i] = correction_of<Dim>(m);
+    }
     if (water_only) (*water_only)[i] = water;
     if (fluid_count) (*fluid_count)[i] = between ? static_cast<std::uint16_t>(std::min(fluid, 65535u)) : 65535;
   }
@@ -232,7 +235,7 @@ inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const KernelPairs<Dim
   rhs[0] = w0 * Pi;
   // a free-surface particle keeps its Dirichlet value, one by a wall or a body its P_i: no fit to gather
   const bool fit = water_only && !p.free_surface[i];
-  for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r, double F, double) {
+  for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double w, double F, double) {
     const Vec<Dim> g = F * xij;
     pressure_sum += p.pressure[j] * g;
     kernel_sum += g;
@@ -240,12 +243,12 @@ inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const KernelPairs<Dim
     V1 v;
     v[0] = 1;
     v.template tail<Dim>() = -xij;
-    const double w = k.W(r);
-    add_outer_product(m, w, v, v);
+    add_symmetric_outer_product(m, w, v);
     rhs += w * p.pressure[j] * v;
   });
   double fitted = Pi;
   if (fit) {
+    mirror_lower(m);
     // the neighbours' weighted spread: about 0.31 h^2 with a full support, 0.14 h^2 across a flat surface
     const Vec<Dim> mean = m.template block<Dim, 1>(1, 0) / m(0, 0);
     const Eigen::Matrix<double, Dim, Dim> spread =

@@ -69,14 +69,29 @@ double SymmetricProduct::multiply(const std::vector<double>& x, std::vector<doub
     std::fill(w.begin() + static_cast<std::ptrdiff_t>(lo), w.begin() + static_cast<std::ptrdiff_t>(reach_[t]), 0.0);
     for (std::size_t i = lo; i < hi; ++i) {
       const double xi = x[i];
-      double s = diagonal_[i] * xi;
-      for (std::uint32_t k = start_[i]; k < start_[i + 1]; ++k) {
+      // four partial sums: one chain of additions would wait on the adder's latency at every entry
+      double s0 = diagonal_[i] * xi, s1 = 0, s2 = 0, s3 = 0;
+      std::uint32_t k = start_[i];
+      const std::uint32_t end = start_[i + 1];
+      for (; k + 4 <= end; k += 4) {
+        const std::uint32_t j0 = column_[k], j1 = column_[k + 1], j2 = column_[k + 2], j3 = column_[k + 3];
+        const double v0 = value_[k], v1 = value_[k + 1], v2 = value_[k + 2], v3 = value_[k + 3];
+        s0 += v0 * x[j0];
+        s1 += v1 * x[j1];
+        s2 += v2 * x[j2];
+        s3 += v3 * x[j3];
+        w[j0] += v0 * xi;  // the entries below the diagonal, (j, i)
+        w[j1] += v1 * xi;
+        w[j2] += v2 * xi;
+        w[j3] += v3 * xi;
+      }
+      for (; k < end; ++k) {
         const std::uint32_t j = column_[k];
         const double v = value_[k];
-        s += v * x[j];
-        w[j] += v * xi;  // the entry below the diagonal, (j, i)
+        s0 += v * x[j];
+        w[j] += v * xi;
       }
-      y[i] = s;
+      y[i] = (s0 + s1) + (s2 + s3);
     }
 #pragma omp barrier
 #pragma omp for schedule(static) reduction(+ : xy)

@@ -103,16 +103,28 @@ void check_kernel_pairs() {
   for (std::size_t i = 0; i < p.size(); ++i) {
     std::vector<std::array<double, 4>> expected, got;
     for_each_neighbour(p, L.neighbours, i, [&](std::uint32_t j, const Vec<Dim>&, double r) {
-      expected.push_back({double(j), r, L.kernel.F(r), laplacian_weight(L.kernel, p.volume, r)});
+      expected.push_back({double(j), L.kernel.W(r), L.kernel.F(r), laplacian_weight(L.kernel, p.volume, r)});
     });
-    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>&, double r, double F, double lap) {
-      got.push_back({double(j), r, F, lap});
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>&, double W, double F, double lap) {
+      got.push_back({double(j), W, F, lap});
     });
     total += got.size();
     mismatched += expected != got;
   }
   CHECK(total > p.size() * (Dim == 2 ? 15 : 40));  // most of the full support's 20 (2D) or 72 (3D)
   CHECK(mismatched == 0);
+  // W_and_F, which the pairs and shifting take, is W and F to the last bit, for both kernels
+  for (const KernelType type : {KernelType::cubic_spline, KernelType::wendland_c2}) {
+    const Kernel<Dim> k(type, 0.013);
+    std::size_t differ = 0;
+    for (int s = 0; s <= 2100; ++s) {
+      const double r = 0.013 * 2.1 * s / 2100.0;
+      double W, F;
+      k.W_and_F(r, W, F);
+      differ += W != k.W(r) || F != k.F(r);
+    }
+    CHECK(differ == 0);
+  }
 }
 
 TEST_CASE("the kernel pairs are the pair loops' own neighbours and values", "[operators]") {
