@@ -27,8 +27,8 @@ inline void add_outer_product(M& m, double s, const A& a, const B& b) {
 }
 
 // m += s a a^T for a symmetric m, its lower triangle only (the entries r >= c, rounded as
-// add_outer_product rounds them): a third to two fifths fewer multiplications in the pair loops that sum
-// moments. mirror_lower(m) then copies the lower triangle to the upper, once the sum is complete.
+// add_outer_product rounds them): a third (3 x 3) to three eighths (4 x 4) fewer multiplications in the
+// pair loops that sum moments. mirror_lower(m) then copies the lower triangle to the upper, once the sum is complete.
 template <class M, class A>
 inline void add_symmetric_outer_product(M& m, double s, const A& a) {
   for (int r = 0; r < M::RowsAtCompileTime; ++r) {
