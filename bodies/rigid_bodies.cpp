@@ -43,9 +43,9 @@ Eigen::Matrix3d world_inertia(const RigidBody<Dim>& b) {
 // The water's torque less the gyroscopic term of Euler's equations, I alpha = T - omega x I omega
 // (world frame); in 2D omega is along the axis of I and the term vanishes.
 template <int Dim>
-Vec3 fluid_torque(const RigidBody<Dim>& b) {
+Vec3 fluid_torque(const RigidBody<Dim>& b, const Vec3& torque) {
   const Vec3& w = b.state.angular_velocity;
-  return b.torque - w.cross(world_inertia(b) * w);
+  return torque - w.cross(world_inertia(b) * w);
 }
 
 // What a contact is expected to hold over the step: along the direction it pushed in the last step,
@@ -67,31 +67,33 @@ Vec3 held(const Vec3& contact, const Vec3& other) {
 // follows on its arm. (Clipped as a contact, the hinge's reaction, the weight's size at the arm's
 // length from the centre, was lost, and the strong coupling of the absorber diverged.)
 template <int Dim>
-Vec3 hinged_angular_acceleration(const RigidBody<Dim>& b, const Vec3& gravity) {
+Vec3 hinged_angular_acceleration(const RigidBody<Dim>& b, const Vec3& gravity, const Vec3& force, const Vec3& torque) {
   const Vec3& a = b.input.hinge_axis;
   const Vec3 r = b.state.position - b.input.hinge_pivot;
   const Eigen::Matrix3d I_pivot = world_inertia(b) + b.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
-  const Vec3 moment = fluid_torque(b) + r.cross(b.force + b.mass * gravity) + b.joint_torque;
+  const Vec3 moment = fluid_torque(b, torque) + r.cross(force + b.mass * gravity) + b.joint_torque;
   return a * (a.dot(moment) / a.dot(I_pivot * a));
 }
 
+// The body's acceleration under the water's wrench (force, torque), gravity and the contacts it is
+// expected to keep.
 template <int Dim>
-Vec3 predicted_acceleration(const RigidBody<Dim>& b, const Vec3& gravity) {
+Vec3 predicted_acceleration(const RigidBody<Dim>& b, const Vec3& gravity, const Vec3& force, const Vec3& torque) {
   if (b.held || b.input.fixed || b.input.obstacle) return Vec3::Zero();
   if (b.input.hinge) {
     const Vec3 r = b.state.position - b.input.hinge_pivot;
     const Vec3& w = b.state.angular_velocity;
-    return hinged_angular_acceleration(b, gravity).cross(r) + w.cross(w.cross(r));
+    return hinged_angular_acceleration(b, gravity, force, torque).cross(r) + w.cross(w.cross(r));
   }
-  const Vec3 loads = b.force + b.mass * gravity;
+  const Vec3 loads = force + b.mass * gravity;
   return (loads + held(b.contact_force, loads)) / b.mass;
 }
 
 template <int Dim>
-Vec3 predicted_angular_acceleration(const RigidBody<Dim>& b, const Vec3& gravity) {
+Vec3 predicted_angular_acceleration(const RigidBody<Dim>& b, const Vec3& gravity, const Vec3& force, const Vec3& torque) {
   if (b.held || b.input.fixed || b.input.obstacle) return Vec3::Zero();
-  if (b.input.hinge) return hinged_angular_acceleration(b, gravity);
-  const Vec3 t = fluid_torque(b);
+  if (b.input.hinge) return hinged_angular_acceleration(b, gravity, force, torque);
+  const Vec3 t = fluid_torque(b, torque);
   const Vec3 total = t + held(b.contact_torque, t) + b.joint_torque;  // the hinge's spring is a known load
   if (Dim == 2) return Vec3(0, 0, total.z() / b.inertia.z());
   return world_inertia(b).ldlt().solve(total);
@@ -313,8 +315,8 @@ void RigidBodies<Dim>::gather_wrench(const Particles<Dim>& p, const std::vector<
                                      const std::vector<std::int32_t>& reaction_body) {
   const std::size_t nb = bodies_.size();
   const int threads = omp_get_max_threads();
-  partial_force_.assign(threads * nb, Vec3::Zero());
-  partial_torque_.assign(threads * nb, Vec3::Zero());
+  for (auto* partial : {&partial_force_, &partial_torque_, &partial_impact_force_, &partial_impact_torque_})
+    partial->assign(threads * nb, Vec3::Zero());
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel
   {
@@ -324,18 +326,23 @@ void RigidBodies<Dim>::gather_wrench(const Particles<Dim>& p, const std::vector<
       const std::int32_t b = reaction_body[i];
       if (b < 0) continue;
       const Vec3 f = to3<Dim>(reaction[i]);
+      const Vec3 tq = (to3<Dim>(p.position[i]) - bodies_[b].state.position).cross(f);
       partial_force_[t * nb + b] += f;
-      partial_torque_[t * nb + b] += (to3<Dim>(p.position[i]) - bodies_[b].state.position).cross(f);
+      partial_torque_[t * nb + b] += tq;
+      if (p.kind[i] == ParticleKind::water) partial_impact_force_[t * nb + b] += f, partial_impact_torque_[t * nb + b] += tq;
     }
   }
   // 2D forces are per metre of depth
   const double scale = Dim == 2 ? depth_ : 1.0;
   for (std::size_t b = 0; b < nb; ++b) {
     if (bodies_[b].passive) continue;  // its wrench is its momentum's change (move_passive_solids)
-    Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-    for (int t = 0; t < threads; ++t) f += partial_force_[t * nb + b], tq += partial_torque_[t * nb + b];
-    bodies_[b].force = scale * f;
-    bodies_[b].torque = scale * tq;
+    Vec3 f = Vec3::Zero(), tq = Vec3::Zero(), fi = Vec3::Zero(), ti = Vec3::Zero();
+    for (int t = 0; t < threads; ++t) {
+      f += partial_force_[t * nb + b], tq += partial_torque_[t * nb + b];
+      fi += partial_impact_force_[t * nb + b], ti += partial_impact_torque_[t * nb + b];
+    }
+    bodies_[b].force = scale * f, bodies_[b].torque = scale * tq;
+    bodies_[b].impact_force = scale * fi, bodies_[b].impact_torque = scale * ti;
   }
 }
 
@@ -376,15 +383,18 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
     // What is not the water's push or gravity was Bullet's contacts.
     body.contact_force = body.mass * (body.acceleration - gravity_) - body.force;
     body.angular_acceleration = (body.state.angular_velocity - previous_[b].angular_velocity) / dt;
-    body.contact_torque = world_inertia(body) * body.angular_acceleration - fluid_torque(body) - body.joint_torque;
+    body.contact_torque = world_inertia(body) * body.angular_acceleration - fluid_torque(body, body.torque) - body.joint_torque;
     contact_work_ += 0.5 * dt * (body.contact_force.dot(body.state.velocity + previous_[b].velocity) +
                                  body.contact_torque.dot(body.state.angular_velocity + previous_[b].angular_velocity));
     // The next step's pressure solve sees the body with the contacts it is expected to keep, not with
     // the impulse of an impact: that stopped the body within this step, and carried into the next one
     // as an acceleration of the wall it pushed the water off the body (a circle landing at 0.6 m/s was
     // thrown back up at 2.5 m/s). A resting contact holds at most the other loads.
-    body.acceleration = predicted_acceleration(body, gravity_);
-    body.angular_acceleration = predicted_angular_acceleration(body, gravity_);
+    // Nor an impact of surface water on it: the next solve does not repeat it (carried over, it put the
+    // first trial of the flood's light boxes 30-50 m/s^2 off the solve's answer).
+    const Vec3 force = body.force - body.impact_force, torque = body.torque - body.impact_torque;
+    body.acceleration = predicted_acceleration(body, gravity_, force, torque);
+    body.angular_acceleration = predicted_angular_acceleration(body, gravity_, force, torque);
   }
 }
 
@@ -511,7 +521,8 @@ double RigidBodies<Dim>::relax(Particles<Dim>& p) {
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& body = bodies_[b];
     if (!body.strong) continue;
-    const Vec3 a = predicted_acceleration(body, gravity_), alpha = predicted_angular_acceleration(body, gravity_);
+    const Vec3 a = predicted_acceleration(body, gravity_, body.force, body.torque),
+               alpha = predicted_angular_acceleration(body, gravity_, body.force, body.torque);
     const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
     trial_.segment<3>(6 * b) = body.acceleration, trial_.segment<3>(6 * b + 3) = body.angular_acceleration * gyration;
     residual_.segment<3>(6 * b) = a - body.acceleration;

@@ -56,6 +56,9 @@ struct RigidBody {
   Quaternion shape_axes = Quaternion::Identity();
   RigidState state;
   Vec3 force = Vec3::Zero(), torque = Vec3::Zero();  // the water's wrench of the last step (2D: times depth)
+  // Of that wrench, the impulse of surface water running into the body (Isph::advance), which the next
+  // step's pressure solve does not repeat: left out of the next step's first trial acceleration.
+  Vec3 impact_force = Vec3::Zero(), impact_torque = Vec3::Zero();
   Vec3 contact_force = Vec3::Zero();                 // what Bullet's contacts exerted over the last step
   Vec3 contact_torque = Vec3::Zero();                // the same, torque about the centre of mass
   Vec3 joint_torque = Vec3::Zero();                  // the hinge's spring and damper over the last step
@@ -88,7 +91,8 @@ class RigidBodies {
   // walls' spacing) where it stands, below the level that holds that much water. Returns the count.
   std::size_t fill_container(Particles<Dim>& p, std::size_t k, double depth, const Vec<Dim>& up) const;
   // Sums the water's force (`reaction`, per particle, given to body `reaction_body`) into each body's
-  // wrench about its centre of mass: per-thread partial sums, then a reduction in thread order.
+  // wrench about its centre of mass: per-thread partial sums, then a reduction in thread order. A water
+  // particle's reaction is an impact's impulse, summed into the impact wrench as well.
   void gather_wrench(const Particles<Dim>& p, const std::vector<Vec<Dim>>& reaction,
                      const std::vector<std::int32_t>& reaction_body);
   void step(double dt, double end_time);  // Bullet: wrench, gravity, contacts over dt, to end_time
@@ -131,7 +135,8 @@ class RigidBodies {
   std::unique_ptr<BulletWorld> world_;
   Vec3 gravity_;
   double depth_, dx_;
-  std::vector<Vec3> partial_force_, partial_torque_;  // per thread x body, reduced in thread order
+  // per thread x body, reduced in thread order: the wrench, and the impacts' part of it
+  std::vector<Vec3> partial_force_, partial_torque_, partial_impact_force_, partial_impact_torque_;
   std::vector<SolidMoments> partial_moments_;        // the same, for the passive solids
   std::vector<std::pair<int, Vec3>> tank_walls_;     // Bullet's index and rest centre of each tank wall
   std::vector<std::size_t> of_bullet_;               // Bullet's body index -> the body's index here

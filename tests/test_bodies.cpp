@@ -394,3 +394,38 @@ bodies:
   CHECK(sim.energy_gain() < 0.05);
   CHECK(late_turn < 10.0);  // before: 184 rad/s at step 10, growing sixteen-fold a step
 }
+
+TEST_CASE("an impact of surface water moves the body but is left out of its next trial acceleration", "[bodies]") {
+  // A 0.2 x 0.1 m box of 500 kg/m^3 (10 kg per metre of depth) in mid-air, far from the walls. Its wrench
+  // gathers a body particle's pressure force (0, 20) N and a surface water particle's impact (30, 0) N:
+  // Bullet takes both, but the next solve's first trial is the loads it is expected to keep, the impact
+  // not among them (Isph::advance gives it once).
+  RigidBodyInput in;
+  in.name = "box", in.shape_name = "box", in.coupling = "bullet", in.size = {0.2, 0.1};
+  in.density = 500, in.position = Vec3(1, 1, 0), in.velocity = in.angular_velocity = Vec3::Zero();
+  in.orientation = Quaternion::Identity();
+  const Vec<2> g(0, -9.81);
+  RigidBodies<2> bodies({in}, g, 1.0, 0.01, Vec<2>(0, 0), Vec<2>(2, 2), {true, true, true, true});
+  const double mass = bodies.bodies()[0].mass;
+  REQUIRE(mass == Approx(10.0));
+  Particles<2> p;
+  p.add(Vec<2>(1, 1.05), ParticleKind::body);  // on the box's top face
+  p.body[0] = 0;
+  p.add(Vec<2>(1.1, 1.0), ParticleKind::water);  // ran into its right face
+  const std::vector<Vec<2>> reaction{Vec<2>(0, 20), Vec<2>(30, 0)};
+  const std::vector<std::int32_t> reaction_body{0, 0};
+  bodies.gather_wrench(p, reaction, reaction_body);
+  const auto& body = bodies.bodies()[0];
+  CHECK(body.force.x() == Approx(30.0));
+  CHECK(body.force.y() == Approx(20.0));
+  CHECK(body.impact_force.x() == Approx(30.0));
+  CHECK(body.impact_force.y() == Approx(0.0).margin(1e-12));
+  CHECK(body.impact_torque.z() == Approx(0.0).margin(1e-12));  // the water particle is level with the centre
+  const double dt = 1e-3;
+  bodies.step(dt, dt);
+  // Bullet moved it with the impact: 3 m/s^2 along x over the step
+  CHECK(body.state.velocity.x() == Approx(3.0 * dt).epsilon(1e-6));
+  // the trial: gravity and the pressure force only
+  CHECK(body.acceleration.x() == Approx(0.0).margin(1e-9));
+  CHECK(body.acceleration.y() == Approx(20.0 / mass - 9.81).epsilon(1e-9));
+}
