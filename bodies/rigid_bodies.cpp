@@ -390,9 +390,14 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
     // the impulse of an impact: that stopped the body within this step, and carried into the next one
     // as an acceleration of the wall it pushed the water off the body (a circle landing at 0.6 m/s was
     // thrown back up at 2.5 m/s). A resting contact holds at most the other loads.
-    // Nor an impact of surface water on it: the next solve does not repeat it (carried over, it put the
-    // first trial of the flood's light boxes 30-50 m/s^2 off the solve's answer).
-    const Vec3 force = body.force - body.impact_force, torque = body.torque - body.impact_torque;
+    // A strongly coupled body's first trial leaves out the impact of surface water on it too: the next
+    // solve does not repeat it (carried over, it put the first trials of the flood's light boxes
+    // 30-50 m/s^2 off the solve's answer). An explicitly coupled body keeps it: its prediction is the
+    // acceleration the next solve takes as it is, and without the impact's share the neutrally buoyant
+    // box of the stability suite gained 8-80 % of its energy instead of 0.15 % (docs/stability.md).
+    const bool impact = body.strong;
+    const Vec3 force = impact ? Vec3(body.force - body.impact_force) : body.force;
+    const Vec3 torque = impact ? Vec3(body.torque - body.impact_torque) : body.torque;
     body.acceleration = predicted_acceleration(body, gravity_, force, torque);
     body.angular_acceleration = predicted_angular_acceleration(body, gravity_, force, torque);
   }

@@ -57,7 +57,7 @@ struct RigidBody {
   RigidState state;
   Vec3 force = Vec3::Zero(), torque = Vec3::Zero();  // the water's wrench of the last step (2D: times depth)
   // Of that wrench, the impulse of surface water running into the body (Isph::advance), which the next
-  // step's pressure solve does not repeat: left out of the next step's first trial acceleration.
+  // step's pressure solve does not repeat: left out of a strongly coupled body's next first trial.
   Vec3 impact_force = Vec3::Zero(), impact_torque = Vec3::Zero();
   Vec3 contact_force = Vec3::Zero();                 // what Bullet's contacts exerted over the last step
   Vec3 contact_torque = Vec3::Zero();                // the same, torque about the centre of mass

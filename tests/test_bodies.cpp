@@ -395,7 +395,7 @@ bodies:
   CHECK(late_turn < 10.0);  // before: 184 rad/s at step 10, growing sixteen-fold a step
 }
 
-TEST_CASE("an impact of surface water moves the body but is left out of its next trial acceleration", "[bodies]") {
+TEST_CASE("an impact of surface water moves the body but is left out of its next trial acceleration when strongly coupled", "[bodies]") {
   // A 0.2 x 0.1 m box of 500 kg/m^3 (10 kg per metre of depth) in mid-air, far from the walls. Its wrench
   // gathers a body particle's pressure force (0, 20) N and a surface water particle's impact (30, 0) N:
   // Bullet takes both, but the next solve's first trial is the loads it is expected to keep, the impact
@@ -428,4 +428,10 @@ TEST_CASE("an impact of surface water moves the body but is left out of its next
   // the trial: gravity and the pressure force only
   CHECK(body.acceleration.x() == Approx(0.0).margin(1e-9));
   CHECK(body.acceleration.y() == Approx(20.0 / mass - 9.81).epsilon(1e-9));
+  // An explicitly coupled body's next solve takes its prediction as it is: the impact stays in it.
+  in.coupling = "bullet-explicit";
+  RigidBodies<2> explicit_bodies({in}, g, 1.0, 0.01, Vec<2>(0, 0), Vec<2>(2, 2), {true, true, true, true});
+  explicit_bodies.gather_wrench(p, reaction, reaction_body);
+  explicit_bodies.step(dt, dt);
+  CHECK(explicit_bodies.bodies()[0].acceleration.x() == Approx(30.0 / mass).epsilon(1e-9));
 }
