@@ -394,10 +394,9 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
     // solve does not repeat it (carried over, it put the first trials of the flood's light boxes
     // 30-50 m/s^2 off the solve's answer). An explicitly coupled body keeps it: its prediction is the
     // acceleration the next solve takes as it is, and without the impact's share the neutrally buoyant
-    // box of the stability suite gained 8-80 % of its energy instead of 0.15 % (docs/stability.md).
-    const bool impact = body.strong;
-    const Vec3 force = impact ? Vec3(body.force - body.impact_force) : body.force;
-    const Vec3 torque = impact ? Vec3(body.torque - body.impact_torque) : body.torque;
+    // box of the stability suite gained 8-80 % of its energy instead of 0.15 % (docs/methods.md).
+    const Vec3 force = body.strong ? Vec3(body.force - body.impact_force) : body.force;
+    const Vec3 torque = body.strong ? Vec3(body.torque - body.impact_torque) : body.torque;
     body.acceleration = predicted_acceleration(body, gravity_, force, torque);
     body.angular_acceleration = predicted_angular_acceleration(body, gravity_, force, torque);
   }
