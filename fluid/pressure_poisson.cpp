@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cmath>
 
 #include "sph.hpp"
 
@@ -40,9 +39,6 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
   impact_.resize(rows);
 
   const double inv_dt = 1.0 / dt, inv_dt2 = inv_dt * inv_dt;
-  // the water next to a wall particle: closer along its normal than 1.5 dx (the first column of water
-  // is dx in front of the wall's first layer, the second 2 dx; deeper layers have none)
-  const double adjacent = 1.5 * std::pow(p.volume, 1.0 / Dim);
   const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(rows);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t row = 0; row < m; ++row) {
@@ -50,9 +46,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
     const bool water = is_fluid(p.kind[i]);  // a water row (or a passive solid's, alike)
     double diag = 0, b = 0, div = 0;  // div: of u* over the water (water rows)
     double known = 0;                  // sum of a_ij P_j over the Dirichlet (free-surface) neighbours
-    // wall rows: the approach velocity of the water next to the wall (weighted, and its weights), and
-    // the weighted depth of all the water in the support
-    double approach_sum = 0, approach_weight = 0, depth_sum = 0;
+    double approach_sum = 0, depth_sum = 0;  // wall rows: weighted approach velocity and depth of the water
     std::uint32_t c = 0;
     bool dirichlet = false;
     const std::size_t o = static_cast<std::size_t>(row) * A_.stride;
@@ -68,13 +62,9 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
         if (p.kind[j] != ParticleKind::wall) div += divergence_term(p, i, j, xij, F);
       } else {
         b += p.material_density[j] * a * wall_g.dot(xij);
-        const double depth = -n_w.dot(xij);
-        depth_sum += a * depth;
-        if (depth < adjacent) {
-          const Vec<Dim> u_rel = p.velocity[j] - dt * p.acceleration[j] - p.velocity[i];  // u^n_f - u_w
-          approach_sum -= a * u_rel.dot(n_w);
-          approach_weight += a;
-        }
+        const Vec<Dim> u_rel = p.velocity[j] - dt * p.acceleration[j] - p.velocity[i];  // u^n_f - u_w
+        approach_sum -= a * u_rel.dot(n_w);
+        depth_sum -= a * n_w.dot(xij);
       }
       const std::int32_t col = row_of_[j];
       if (col >= 0) {
@@ -94,16 +84,8 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
     // follow a body that moves away too; with the impact term the force on a sinking circle was ten times
     // noisier and set it spinning (docs/methods.md).
     // A container holds its water as a tank does, and an obstacle stands as one: their rows take it too.
-    // The approach is the mean over the water next to the wall only, so that only the wall's first layer
-    // of particles carries it: averaged over the whole support (the second column of water, and the
-    // second layer of the wall, too) it fed the second column's sideways odd-even motion back into the
-    // wall's pressure, and still water grew a zigzag there that turned into a slosh after some ten
-    // seconds; the forced sway's wall waves were also a realisation matter, -2 to +60 % of linear theory
-    // (docs/stability.md).
     const bool walled = p.kind[i] != ParticleKind::body || is_walled_row(p, i);
-    impact_[row] = !water && approach_weight > 0 && walled
-                       ? rho0 * inv_dt * (approach_sum / approach_weight) * depth_sum
-                       : 0.0;
+    impact_[row] = !water && diag > 0 && walled ? rho0 * inv_dt * (approach_sum / diag) * depth_sum : 0.0;
     b += impact_[row];
     A_.diagonal[row] = diag > 0 ? diag : 1.0;  // an isolated row decouples with P = 0
     A_.count[row] = c;

@@ -23,5 +23,5 @@ validation:
     reference: { file: tables/sway_linear_right.csv, time: t, value: level }   # tools/sloshing_theory.py
     window: [0, 2.5]
     relative: false      # metres: the still level would swamp a relative error
-    tolerance: 0.002   # m, rms; measured 0.53 mm (largest 1.26 mm) against a 7.5 mm slosh (1.44 mm before the walls took only the water next to them)
+    tolerance: 0.002   # m, rms; measured 1.44 mm (largest 4.5 mm) against a 7.5 mm slosh
 output: { file: sway-linear-2d.h5, every: 0.05 }

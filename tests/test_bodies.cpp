@@ -98,9 +98,7 @@ bodies:
 // 0.14 m off the floor and spun at 16 rad/s. After landing it rises by round-off-driven jiggle only:
 // 0.6-2.0 mm over pressure tolerances 0.9-1.1e-6 (the same code), 0.8-3.1 mm with the compact
 // single-precision product alone and 1.2-2.0 mm with the smaller aggregates alone, 1.2 mm with both at
-// 1e-6; "no bounce" is held at a tenth of the radius, 5 mm (0.3-1.2 mm over tolerances 0.8-1.3e-6, 1
-// thread, since the walls' impact condition takes only the water next to the wall; 0.5-8.9 mm, and
-// mean speeds 0.031-0.098 m/s, before it; now 0.026-0.069 m/s). The mean speed after 0.7 s is round-off
+// 1e-6; "no bounce" is held at a tenth of the radius, 5 mm. The mean speed after 0.7 s is round-off
 // driven too: 0.048-0.051 m/s over pressure tolerances 0.9-1.1e-6 (2 threads) before the coarse solve in
 // single precision, 0.040-0.061 m/s after (4.3 mm the highest rise); it is held at 0.08 m/s, against the
 // bounce's 0.14 m and 16 rad/s. How far it rolls from where it landed is round-off driven as well:

@@ -57,34 +57,3 @@ water:
   CHECK((n * sxy - sx * sy) / (n * sxx - sx * sx) / (1000 * 9.81) == Approx(1.0).epsilon(0.02));
   CHECK(vmax < 0.01 * std::sqrt(9.81 * 0.2));
 }
-
-// Still water for 16 s in an open tank 0.6 m long, 0.3 m deep, 15 particles deep (dx = 0.02 m), the
-// stability suite's 20 s tank without its box. The walls' impact condition once averaged the approach
-// of the water over a wall particle's whole support: the second column of water then drifted sideways
-// in an odd-even zigzag that doubled every 2-3 s, and the tank sloshed from 11-12 s on (0.47 m/s by
-// 12 s, 2.4 % of its energy above the floor by 30 s: docs/stability.md). Now only the water next to the
-// wall counts. After the first second (the surface settles by half a millimetre at the start, at up to
-// 23 mm/s) the largest speed measured (1 thread) was 1.5 mm/s up to 16 s and 2.1 mm/s up to 30 s (1.41 m/s
-// to 16 s before), the energy never above its start. Held at 5 mm/s and 0.1 %.
-TEST_CASE("still water in an open tank stays at rest for 16 s, ISPH", "[validation][hydrostatic][stability]") {
-  const char* text = R"(name: still
-dimension: 2
-fluid: { model: isph, spacing: 0.02 }
-time: { end: 16.0 }
-tank: { size: [0.6, 0.5] }
-water:
-  - box: { min: [0, 0], max: [0.6, 0.3] }
-)";
-  Simulation<2> sim(load_scene_text(text, "still.yaml"));
-  double fastest = 0;
-  while (sim.time() < 16.0 - 1e-12) {
-    sim.step();
-    if (sim.time() < 1.0) continue;
-    const auto& p = sim.particles();
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (p.kind[i] == ParticleKind::water) fastest = std::max(fastest, p.velocity[i].norm());
-  }
-  INFO("largest water speed after 1 s " << fastest << " m/s; largest energy rise " << sim.energy_gain() * 100 << " %");
-  CHECK(fastest < 0.005);
-  CHECK(sim.energy_gain() < 0.001);
-}

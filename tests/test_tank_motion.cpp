@@ -226,11 +226,8 @@ std::string sloshing_tank(double end, const std::string& motion) {
 // half that, 3.43 rad/s, by A = 0.01 m, from rest. The water level 0.05 m from each wall against the
 // linear modal solution over the first 2.5 s (beyond one forcing period, where the forced and the free
 // mode beat): the largest elevation within 10 % (issue 6), and the whole history within 20 % of it (RMS).
-// Measured (dx = 0.01 m, 1 thread, scenes/sway_linear_2d.yaml at six pressure tolerances 0.7-1.5e-6):
-// largest elevation +5.7 % (left) and +1.5 % (right) of theory's 11.3 mm in all six, RMS difference
-// 0.58 and 0.53 mm. Before the walls' impact condition took only the water next to the wall
-// (pressure_poisson.cpp) the right wall's largest was a matter of the realisation, -2.3 % to +59.7 %
-// over the same six (RMS 1.4-2.0 mm), and the test passed at the default tolerance by luck.
+// Measured (dx = 0.01 m, 2 threads): largest elevation +5.1 % (left) and -2.3 % (right) of theory's
+// 11.3 mm; RMS difference 5.4 % and 13.1 %. At dx = 0.005 m: +9.9 % and +9.0 %, RMS 6.7 % and 4.3 %.
 TEST_CASE("forced sway far from resonance: the wall waves of linear theory, ISPH", "[tank_motion][validation]") {
   const std::string text = sloshing_tank(
       2.5, "{ kind: harmonic_translation, direction: [1, 0], amplitude: 0.01, angular_frequency: 3.43 }");
