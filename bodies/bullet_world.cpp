@@ -10,7 +10,7 @@ btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
 }  // namespace
 
-BulletWorld::BulletWorld(const Vec3& gravity, bool planar)
+BulletWorld::BulletWorld(const Vec3& gravity, bool planar, double slop)
     : config_(std::make_unique<btDefaultCollisionConfiguration>()),
       dispatcher_(std::make_unique<btCollisionDispatcher>(config_.get())),
       broadphase_(std::make_unique<btDbvtBroadphase>()),
@@ -18,6 +18,14 @@ BulletWorld::BulletWorld(const Vec3& gravity, bool planar)
       world_(std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get())),
       planar_(planar) {
   world_->setGravity(bt(gravity));
+  // Overlaps past `slop` are undone by the split impulse, which moves the bodies apart without giving
+  // them velocity. Bullet's default does so only past 0.04 m, a threshold for bodies of metres: below it
+  // the overlap is pushed apart with velocity (Baumgarte, 0.2 of it per step), 0.4 m/s from 1 mm in a
+  // step of 0.5 ms. In the 2D flood a block jammed among the debris took 1393 N from its contacts in one
+  // step, and the run stopped with 28 % energy (docs/stability.md). A resting contact overlaps by less
+  // than the slop and keeps Bullet's velocity correction: its load stays within 2e-5 of the weight.
+  world_->getSolverInfo().m_splitImpulse = true;
+  world_->getSolverInfo().m_splitImpulsePenetrationThreshold = -slop;
   btGImpactCollisionAlgorithm::registerAlgorithm(dispatcher_.get());  // mesh bodies (GImpact shapes)
 }
 

@@ -31,7 +31,8 @@ struct RigidState {
 
 class BulletWorld {
  public:
-  BulletWorld(const Vec3& gravity, bool planar);
+  // slop: overlaps deeper than this (m) are undone by the split impulse, without velocity
+  BulletWorld(const Vec3& gravity, bool planar, double slop);
   ~BulletWorld();
   BulletWorld(const BulletWorld&) = delete;
   BulletWorld& operator=(const BulletWorld&) = delete;

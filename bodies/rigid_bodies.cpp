@@ -12,6 +12,8 @@
 
 #include <fmt/format.h>
 
+#include "sph.hpp"
+
 namespace flotsam {
 
 namespace {
@@ -152,7 +154,7 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
                               bool moving_tank)
     : gravity_(to3<Dim>(gravity)), depth_(depth), dx_(dx) {
   const bool bullet = std::any_of(inputs.begin(), inputs.end(), [](const auto& in) { return in.coupling != "koshizuka-oka"; });
-  if (bullet) world_ = std::make_unique<BulletWorld>(gravity_, Dim == 2);
+  if (bullet) world_ = std::make_unique<BulletWorld>(gravity_, Dim == 2, 0.01 * dx);
   // Tank walls as static slabs outside the water's faces, from the same scene geometry as the wall particles.
   const double margin = 0.1 * dx;
   for (int d = 0; d < Dim && world_; ++d)
@@ -416,6 +418,54 @@ void RigidBodies<Dim>::place_particles(Particles<Dim>& p) const {
     p.velocity[i] = from3<Dim>(s.velocity + s.angular_velocity.cross(r));
     p.acceleration[i] = from3<Dim>(point_acceleration(bodies_[b], r));
   }
+}
+
+template <int Dim>
+std::size_t RigidBodies<Dim>::keep_water_out(Particles<Dim>& p, const NeighbourList<Dim>& nl) const {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  const double dx = dx_;
+  std::size_t moved = 0;
+#pragma omp parallel for schedule(dynamic, 256) reduction(+ : moved)
+  for (std::ptrdiff_t i = 0; i < n; ++i) {
+    if (p.kind[i] != ParticleKind::water) continue;
+    // The bodies to look at: water nearer than a spacing to one of their particles and past the surface
+    // that particle's normal gives (water at rest stands a spacing off a face's particles, dx/2 outside).
+    std::int32_t near[4] = {-1, -1, -1, -1};
+    for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
+      if (p.kind[j] != ParticleKind::body || r >= dx || p.normal[j].dot(xij) >= 0.5 * dx) return;
+      int k = 0;
+      while (k < 4 && near[k] >= 0 && near[k] != p.body[j]) ++k;
+      if (k < 4) near[k] = p.body[j];
+    });
+    // Past the body's first particles (dx/2 under its surface) the water sits among particles whose
+    // pressure mirrors its own, and the pressure solve no longer pushes it out; nearer the surface it does.
+    const double first = -0.5 * dx;
+    double deepest = first;
+    Vec<Dim> out = Vec<Dim>::Zero();
+    std::int32_t inside = -1;
+    for (std::int32_t b : near) {
+      if (b < 0) break;
+      const RigidBody<Dim>& body = bodies_[b];
+      // a container's walls face its cavity through their whole thickness: the way out is not known
+      if (body.shape.kind == ShapeKind::container) continue;
+      const RigidState& s = body.state;
+      Vec<Dim> normal;
+      const double d = body.shape.signed_distance(
+          from3<Dim>(s.orientation.conjugate() * (to3<Dim>(p.position[i]) - s.position)), &normal);
+      if (d < deepest) deepest = d, inside = b, out = from3<Dim>(s.orientation * to3<Dim>(normal));
+    }
+    if (inside < 0) continue;
+    // Back to the first particles' depth, and no faster into the body than its surface moves there. Put
+    // back on the surface instead, a particle jumped by up to a spacing into the water it had left: the
+    // 2D flood ran as well (15 of 16 realisations), but two boxes dropped onto each other blew up.
+    p.position[i] -= (deepest - first) * out;
+    const RigidState& s = bodies_[inside].state;
+    const Vec<Dim> surface = from3<Dim>(s.velocity + s.angular_velocity.cross(Vec3(to3<Dim>(p.position[i]) - s.position)));
+    const double un = (p.velocity[i] - surface).dot(out);
+    if (un < 0) p.velocity[i] -= un * out;
+    ++moved;
+  }
+  return moved;
 }
 
 template <int Dim>

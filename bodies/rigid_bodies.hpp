@@ -14,6 +14,7 @@
 
 #include "bullet_world.hpp"
 #include "interface_quasi_newton.hpp"
+#include "neighbour_list.hpp"
 #include "passive_solid.hpp"
 #include "particles.hpp"
 #include "shape.hpp"
@@ -97,6 +98,10 @@ class RigidBodies {
                      const std::vector<std::int32_t>& reaction_body);
   void step(double dt, double end_time);  // Bullet: wrench, gravity, contacts over dt, to end_time
   void place_particles(Particles<Dim>& p) const;  // pose, rigid velocity and acceleration
+  // Water found more than dx/2 inside a body's shape, past its first particles (driven in faster than the
+  // pressure could turn it), put back on the surface, its velocity into the body taken off; returns how
+  // many particles. A container's walls are not looked at.
+  std::size_t keep_water_out(Particles<Dim>& p, const NeighbourList<Dim>& nl) const;
   // Passive solids: the rigid motion of the velocities the projection gave their particles, the body
   // moved over dt with it, and its particles placed; force and torque are the rates of change of the
   // body's momentum and angular momentum less gravity.

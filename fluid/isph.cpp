@@ -20,8 +20,7 @@ Isph<Dim>::Isph(Particles<Dim>& particles, const Kernel<Dim>& kernel,
       kernel_(kernel),
       par_(par),
       dx_(std::pow(particles.volume, 1.0 / Dim)),
-      // trapped: fewer than half a corner's (2D: 1 to 3 particles; 3D: 1 to 9)
-      trapped_(corner_water_count(kernel, std::pow(particles.volume, 1.0 / Dim)) / 2),
+      trapped_(trapped_water_count(kernel, std::pow(particles.volume, 1.0 / Dim))),
       neighbours_(kernel.support(), skin) {
   if (par.solver == PressureSolverType::cholmod)
     solver_ = std::make_unique<CholmodSolver>();

@@ -142,6 +142,15 @@ int corner_water_count(const Kernel<Dim>& k, double dx) {
   return count;
 }
 
+// Water between two solids with fewer fluid particles about it than this is trapped (mark_free_surface):
+// fewer than half a corner's, or than the sites of one lattice line across the support, a film one
+// particle thick (2D: 1 to 4 particles at h = 1.3 dx; 3D: 1 to 9).
+template <int Dim>
+int trapped_water_count(const Kernel<Dim>& k, double dx) {
+  const int line = 2 * static_cast<int>(std::ceil(k.support() / dx - 1e-9)) - 1;
+  return std::max(corner_water_count(k, dx) / 2, line);
+}
+
 // Free surface: a water particle whose summation density falls below beta * rho0 is missing part of
 // its kernel support, so it lies on the surface (or is spray); its pressure is set to 0 there.
 // With fluid_count: so is water trapped between two solids that leave it no room, with fewer fluid

@@ -66,6 +66,10 @@ class Simulation {
     std::string first_wall;
   };
   const ThroughWalls& through_walls() const { return through_walls_; }
+  // Water found inside a body and put back on its surface (RigidBodies::keep_water_out): how many times
+  // a particle was, and when the first was (-1: never).
+  std::size_t kept_out() const { return kept_out_; }
+  double first_kept_out() const { return first_kept_out_; }
   // The water's and bodies' mechanical energy: its largest rise above the start over the run, as a
   // fraction of the energy they started with above the tank's floor (NaN: not watched, the tank moves);
   // a run whose gain passes the scene's health.energy_gain stops, as one whose bodies' contacts do
@@ -138,6 +142,8 @@ class Simulation {
   std::size_t spilled_ = 0;
   double first_spill_ = -1;
   ThroughWalls through_walls_;
+  std::size_t kept_out_ = 0;
+  double first_kept_out_ = -1;
   // the energy watch: the start, the scale of a gain (energy above the floor), the largest gain
   double energy_start_ = 0, energy_scale_ = 0, energy_gain_ = 0, water_energy_start_ = 0;
   std::vector<double> body_energy_start_;

@@ -435,3 +435,46 @@ TEST_CASE("an impact of surface water moves the body but is left out of its next
   explicit_bodies.step(dt, dt);
   CHECK(explicit_bodies.bodies()[0].acceleration.x() == Approx(30.0 / mass).epsilon(1e-9));
 }
+
+TEST_CASE("water found past a body's first particles is put back to their depth, its velocity into the body taken off", "[bodies]") {
+  // A 0.1 x 0.1 m box turned by 0.3 rad, moving at (0.5, 0) m/s and turning at 2 rad/s. Three water
+  // particles run into its right face: one 7 mm inside it (past its first particles, dx/2 under the
+  // face), one 3 mm inside (the pressure still holds it) and one dx/2 outside, where water at rest
+  // stands. Only the first is moved, back to the first particles' depth (dx/2 under the face).
+  RigidBodyInput in;
+  in.name = "box", in.shape_name = "box", in.coupling = "bullet", in.size = {0.1, 0.1};
+  in.density = 500, in.position = Vec3(0.5, 0.5, 0), in.velocity = Vec3(0.5, 0, 0), in.angular_velocity = Vec3(0, 0, 2);
+  in.orientation = Quaternion(Eigen::AngleAxisd(0.3, Vec3::UnitZ()));
+  const double dx = 0.01;
+  RigidBodies<2> bodies({in}, Vec<2>(0, -9.81), 1.0, dx, Vec<2>(0, 0), Vec<2>(1, 1), {true, true, true, true});
+  Particles<2> p;
+  bodies.add_particles(p, 2.6 * dx);
+  bodies.place_particles(p);
+  const Vec<2> centre(0.5, 0.5), right(std::cos(0.3), std::sin(0.3)), up(-std::sin(0.3), std::cos(0.3));
+  const Vec<2> u(-1.0, 0.3);
+  const std::vector<Vec<2>> start{centre + 0.043 * right + 0.01 * up, centre + 0.047 * right - 0.02 * up,
+                                  centre + 0.055 * right + 0.03 * up};
+  for (const auto& x : start) p.add(x, ParticleKind::water, u);
+  const std::uint32_t first = p.id.back() - 2;
+  NeighbourList<2> nl(2.6 * dx, 0.13 * dx);
+  nl.rebuild(p);  // re-sorts the particles: found again by their ids
+  CHECK(bodies.keep_water_out(p, nl) == 1);
+  int seen = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != ParticleKind::water) continue;
+    const std::uint32_t k = p.id[i] - first;
+    ++seen;
+    if (k == 0) {
+      const Vec<2> r = p.position[i] - centre;
+      CHECK(r.dot(right) == Approx(0.045).epsilon(1e-12));  // dx/2 under the face
+      CHECK(r.dot(up) == Approx(0.01).epsilon(1e-12));     // moved along its normal only
+      const Vec<2> surface = Vec<2>(0.5, 0) + 2 * Vec<2>(-r.y(), r.x());
+      CHECK((p.velocity[i] - surface).dot(right) == Approx(0).margin(1e-12));  // no longer into the body
+      CHECK((p.velocity[i] - u).dot(up) == Approx(0).margin(1e-12));          // its slip along the face kept
+    } else {
+      CHECK((p.position[i] - start[k]).norm() < 1e-15);
+      CHECK((p.velocity[i] - u).norm() < 1e-15);
+    }
+  }
+  CHECK(seen == 3);
+}
