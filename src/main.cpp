@@ -115,8 +115,8 @@ int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
                "once; the first, particle {}, at t = {:.6g} s behind the {} wall (docs/stability.md)\n",
                w.most, w.first_particle, w.first_time, w.first_wall);
   if (sim.kept_out() > 0)
-    fmt::print("inside bodies: water was found inside a body {} times (particle-steps), the first at t = {:.6g} s, and "
-               "put back on its surface (docs/stability.md)\n",
+    fmt::print("inside bodies: water was found past a body's first particles {} times (particle-steps), the first at "
+               "t = {:.6g} s, and put back to their depth (docs/methods.md)\n",
                sim.kept_out(), sim.first_kept_out());
   if (const double gain = sim.energy_gain(); !std::isnan(gain))
     fmt::print("energy: the water's and bodies' mechanical energy rose at most {:.3g} % above its start (of what they "

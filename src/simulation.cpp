@@ -429,7 +429,7 @@ void Simulation<Dim>::add_body_stages(const Fluid& f, const std::string& wrench_
               bodies_->step(dt_, time_);
               bodies_->place_particles(particles_);
             });
-  add_stage("water_out_of_bodies", "water found inside a body put back on its surface, its velocity into it taken off",
+  add_stage("water_out_of_bodies", "water found past a body's first particles put back to their depth, its velocity into the body taken off",
             [this, &f] {
               if (const std::size_t n = bodies_->keep_water_out(particles_, f.neighbours()); n > 0) {
                 if (kept_out_ == 0) first_kept_out_ = time_;

@@ -66,7 +66,7 @@ class Simulation {
     std::string first_wall;
   };
   const ThroughWalls& through_walls() const { return through_walls_; }
-  // Water found inside a body and put back on its surface (RigidBodies::keep_water_out): how many times
+  // Water found past a body's first particles and put back (RigidBodies::keep_water_out): how many times
   // a particle was, and when the first was (-1: never).
   std::size_t kept_out() const { return kept_out_; }
   double first_kept_out() const { return first_kept_out_; }
