@@ -5,6 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -421,16 +422,26 @@ void RigidBodies<Dim>::place_particles(Particles<Dim>& p) const {
 }
 
 template <int Dim>
-std::size_t RigidBodies<Dim>::keep_water_out(Particles<Dim>& p, const NeighbourList<Dim>& nl) const {
+std::size_t RigidBodies<Dim>::keep_water_out(Particles<Dim>& p, const NeighbourList<Dim>& nl) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   const double dx = dx_;
+  // The water to look at: nearer than a spacing to a body particle and past the surface that particle's
+  // normal gives (water at rest stands a spacing off a face's particles, dx/2 outside). Found from the
+  // bodies' side: they have a few of the particles.
+  suspect_.assign(p.size(), 0);
+#pragma omp parallel for schedule(dynamic, 256)
+  for (std::ptrdiff_t j = 0; j < n; ++j) {
+    if (p.kind[j] != ParticleKind::body) continue;
+    for_each_neighbour(p, nl, j, [&](std::uint32_t i, const Vec<Dim>& xji, double r) {
+      if (p.kind[i] == ParticleKind::water && r < dx && -p.normal[j].dot(xji) < 0.5 * dx)
+        std::atomic_ref<std::uint8_t>(suspect_[i]).store(1, std::memory_order_relaxed);
+    });
+  }
   std::size_t moved = 0;
 #pragma omp parallel for schedule(dynamic, 256) reduction(+ : moved)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p.kind[i] != ParticleKind::water) continue;
-    // The bodies to look at: water nearer than a spacing to one of their particles and past the surface
-    // that particle's normal gives (water at rest stands a spacing off a face's particles, dx/2 outside).
-    std::int32_t near[4] = {-1, -1, -1, -1};
+    if (!suspect_[i]) continue;
+    std::int32_t near[4] = {-1, -1, -1, -1};  // the bodies to measure it against
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
       if (p.kind[j] != ParticleKind::body || r >= dx || p.normal[j].dot(xij) >= 0.5 * dx) return;
       int k = 0;

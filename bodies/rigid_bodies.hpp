@@ -101,7 +101,7 @@ class RigidBodies {
   // Water found more than dx/2 inside a body's shape, past its first particles (driven in faster than the
   // pressure could turn it), put back on the surface, its velocity into the body taken off; returns how
   // many particles. A container's walls are not looked at.
-  std::size_t keep_water_out(Particles<Dim>& p, const NeighbourList<Dim>& nl) const;
+  std::size_t keep_water_out(Particles<Dim>& p, const NeighbourList<Dim>& nl);
   // Passive solids: the rigid motion of the velocities the projection gave their particles, the body
   // moved over dt with it, and its particles placed; force and torque are the rates of change of the
   // body's momentum and angular momentum less gravity.
@@ -146,6 +146,7 @@ class RigidBodies {
   std::vector<std::pair<int, Vec3>> tank_walls_;     // Bullet's index and rest centre of each tank wall
   std::vector<std::size_t> of_bullet_;               // Bullet's body index -> the body's index here
   std::vector<Vec3> scratch_contacts_;               // per Bullet body
+  std::vector<std::uint8_t> suspect_;                // per particle: water keep_water_out measures
   // The trial accelerations and residuals, stacked (a, alpha * gyration) per body, the step's best
   // trial, and the weights (body masses) of the quasi-Newton update's norm; the map's output and the
   // next trial
