@@ -92,11 +92,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
     if (water) {
       // A = -lap is positive definite, hence the minus sign on the source of eq. (1). The divergence
       // runs over water: the wall's hydrostatic Neumann condition is already in its extrapolated pressure.
-      // The density term corrects the slow drift of the density. Water compressed by more than a tenth
-      // is no drift but a clump walled in between solids (the 2D flood's jams: up to 1670 kg/m³, its
-      // particles 0.14 dx apart); corrected all in one step's pressure, it threw a stone with 3.1e4 N.
-      const double rho = std::min(p.density[i], 1.1 * rho0);
-      b = -(rho0 * inv_dt * div + alpha * (rho0 - rho) * inv_dt2);
+      b = -(rho0 * inv_dt * div + alpha * (rho0 - p.density[i]) * inv_dt2);
     }
     b_[row] = b + known;
     x_[row] = p.pressure[i];
