@@ -99,7 +99,7 @@ class RigidBodies {
   void step(double dt, double end_time);  // Bullet: wrench, gravity, contacts over dt, to end_time
   void place_particles(Particles<Dim>& p) const;  // pose, rigid velocity and acceleration
   // Water found more than dx/2 inside a body's shape, past its first particles (driven in faster than the
-  // pressure could turn it), put back on the surface, its velocity into the body taken off; returns how
+  // pressure could turn it), put back to that depth, its velocity into the body taken off; returns how
   // many particles. A container's walls are not looked at.
   std::size_t keep_water_out(Particles<Dim>& p, const NeighbourList<Dim>& nl);
   // Passive solids: the rigid motion of the velocities the projection gave their particles, the body

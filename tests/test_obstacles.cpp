@@ -2,6 +2,8 @@
 // force on them and the bodies' contact forces, as probes.
 #include <catch2/catch.hpp>
 
+#include <omp.h>
+
 #include <string>
 
 #include "scene.hpp"
@@ -195,4 +197,22 @@ TEST_CASE("obstacle and force-probe keys are checked", "[obstacles][scene]") {
   // the resolved scene reads back to the same
   const Scene s = load_scene_text(plinth, "p.yaml");
   CHECK(to_yaml(load_scene_text(to_yaml(s), "again.yaml")) == to_yaml(s));
+}
+
+// The 2D flood (the demo) drives five light boxes into the wall, where they jam. On one thread its
+// outcome is set by round-off, here the pressure tolerance: c9edf5a's code blew up at 7 of 10
+// tolerances, from water through a body, water walled in between two bodies and Bullet's overlap
+// correction (docs/stability.md, the 2D flood's debris jam). These three realisations blew up on
+// c9edf5a; 0.8e-6 also with an earlier form of the first fix. (0.95e-6 still blows up: a clump
+// walled in between the stone and the wall.)
+TEST_CASE("the 2D flood's debris jam runs its 1.5 s", "[obstacles][bodies][stability]") {
+  omp_set_num_threads(1);
+  for (const std::string tolerance : {"0.8e-6", "0.9e-6", "1.1e-6"}) {
+    INFO("fluid.pressure_poisson.tolerance=" << tolerance);
+    Simulation<2> sim(load_scene(FLOTSAM_SOURCE_DIR "/scenes/flood_2d.yaml",
+                                 {"fluid.pressure_poisson.tolerance=" + tolerance, "output.file="}));
+    CHECK_NOTHROW(sim.run(nullptr));
+    CHECK(sim.time() == Approx(1.5));
+    CHECK(sim.energy_gain() < 0.05);  // it stops at 25 %; the demo's run rises by none
+  }
 }
