@@ -23,7 +23,8 @@ BulletWorld::BulletWorld(const Vec3& gravity, bool planar, double slop)
   // the overlap is pushed apart with velocity (Baumgarte, 0.2 of it per step), 0.4 m/s from 1 mm in a
   // step of 0.5 ms. In the 2D flood a block jammed among the debris took 1393 N from its contacts in one
   // step, and the run stopped with 28 % energy (docs/stability.md). A resting contact overlaps by less
-  // than the slop and keeps Bullet's velocity correction: its load stays within 2e-5 of the weight.
+  // than the slop and keeps Bullet's velocity correction (the obstacle's contact test holds its load
+  // within 1e-4 of the weight).
   world_->getSolverInfo().m_splitImpulse = true;
   world_->getSolverInfo().m_splitImpulsePenetrationThreshold = -slop;
   btGImpactCollisionAlgorithm::registerAlgorithm(dispatcher_.get());  // mesh bodies (GImpact shapes)

@@ -425,15 +425,18 @@ template <int Dim>
 std::size_t RigidBodies<Dim>::keep_water_out(Particles<Dim>& p, const NeighbourList<Dim>& nl) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   const double dx = dx_;
-  // The water to look at: nearer than a spacing to a body particle and past the surface that particle's
-  // normal gives (water at rest stands a spacing off a face's particles, dx/2 outside). Found from the
-  // bodies' side: they have a few of the particles.
+  // Water at x_i - x_j = xij to look at against body particle j: nearer than a spacing and past the
+  // surface j's normal gives (water at rest stands a spacing off a face's particles, dx/2 outside).
+  auto near_body = [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
+    return p.kind[j] == ParticleKind::body && r < dx && p.normal[j].dot(xij) < 0.5 * dx;
+  };
+  // Found from the bodies' side: they have a few of the particles.
   suspect_.assign(p.size(), 0);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t j = 0; j < n; ++j) {
     if (p.kind[j] != ParticleKind::body) continue;
     for_each_neighbour(p, nl, j, [&](std::uint32_t i, const Vec<Dim>& xji, double r) {
-      if (p.kind[i] == ParticleKind::water && r < dx && -p.normal[j].dot(xji) < 0.5 * dx)
+      if (p.kind[i] == ParticleKind::water && near_body(static_cast<std::uint32_t>(j), Vec<Dim>(-xji), r))
         std::atomic_ref<std::uint8_t>(suspect_[i]).store(1, std::memory_order_relaxed);
     });
   }
@@ -443,7 +446,7 @@ std::size_t RigidBodies<Dim>::keep_water_out(Particles<Dim>& p, const NeighbourL
     if (!suspect_[i]) continue;
     std::int32_t near[4] = {-1, -1, -1, -1};  // the bodies to measure it against
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
-      if (p.kind[j] != ParticleKind::body || r >= dx || p.normal[j].dot(xij) >= 0.5 * dx) return;
+      if (!near_body(j, xij, r)) return;
       int k = 0;
       while (k < 4 && near[k] >= 0 && near[k] != p.body[j]) ++k;
       if (k < 4) near[k] = p.body[j];
