@@ -1,15 +1,19 @@
-// The flotsam program: `flotsam run SCENE` and `flotsam check SCENE`.
+// The flotsam program: `flotsam run SCENE`, `flotsam check SCENE`, `flotsam study STUDY` and `flotsam unlock FILE`.
 #include <CLI/CLI.hpp>
+#include <H5Cpp.h>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
 #include "scene.hpp"
 #include "simulation.hpp"
+#include "stop_request.hpp"
 #include "study.hpp"
 #include "version.hpp"
 
@@ -74,10 +78,47 @@ bool print_validation(const std::vector<ValidationResult>& results, double wall)
   return failed;
 }
 
+// How many frames a run writes at the least: one at t = 0, then one per output.every, but no more than
+// one a step, and it takes a step at most time.max_dt long.
+double least_frames(const Scene& s) {
+  return std::floor(std::min(s.time.end / s.output.every, s.time.end / s.time.max_dt)) + 1;
+}
+
+// What a run writes at the least: its frames and a statistics, body and probe row for each step.
+template <int Dim>
+double least_output_bytes(const Simulation<Dim>& sim) {
+  const Scene& s = sim.scene();
+  double per_particle = 0;
+  for (const auto& f : s.output.fields)
+    per_particle += f == "position" || f == "velocity" ? 8.0 * Dim : f == "kind" ? 1.0 : 8.0;
+  if (sim.bodies()) per_particle += 4;  // the body index
+  const double frames = least_frames(s);
+  const double steps = std::floor(s.time.end / s.time.max_dt);
+  const double bodies = sim.bodies() ? static_cast<double>(s.bodies.size()) : 0.0;
+  const double per_step = 8.0 * (8 + 3) + bodies * 8.0 * 26 + 8.0 * 4 * static_cast<double>(s.probes.size());
+  return frames * per_particle * static_cast<double>(sim.particles().size()) + steps * per_step;
+}
+
+// Before the run: the output can be made, and its disk has room for what the run will write at the least.
+template <int Dim>
+void check_output_room(const Simulation<Dim>& sim, const std::string& out_path) {
+  check_output_path(out_path);
+  std::error_code ec;
+  const auto space = std::filesystem::space(std::filesystem::absolute(out_path).parent_path(), ec);
+  const double need = least_output_bytes(sim);
+  if (!ec && need > static_cast<double>(space.available))
+    throw std::runtime_error(fmt::format(
+        "output {}: the run will write at least {} ({:.0f} frames of {} particles, and the statistics) and its disk has "
+        "{} free; write fewer frames (output.every), fewer output.fields, or elsewhere (-o)",
+        out_path, format_bytes(need), least_frames(sim.scene()),
+        sim.particles().size(), format_bytes(static_cast<double>(space.available))));
+}
+
 template <int Dim>
 int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
   Simulation<Dim> sim(scene);
   sim.measure_energy(energy_budget);
+  check_output_room(sim, out_path);
   print_plan(sim);
   RunAttributes attr{FLOTSAM_VERSION, to_yaml(scene), scene.fluid.model, Dim, scene.fluid.density,
                      scene.fluid.spacing, sim.smoothing_length(), scene.gravity};
@@ -101,6 +142,13 @@ int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
     status = 3;
   }
   if (tty && status == 0) fmt::print(stderr, "\n");
+  if (const int signal = sim.stopped_by(); signal != 0) {
+    fmt::print(stderr, "flotsam: stopped by {} after step {} (t = {:.6g} s of {:.6g} s); the output {} is closed with {} frames, the last at "
+               "t = {:.6g} s\n",
+               signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : fmt::format("signal {}", signal), sim.steps(),
+               sim.time(), scene.time.end, out.path(), out.frames(), out.last_frame_time());
+    status = 128 + signal;
+  }
   const auto& p = sim.particles();
   const double wall = sim.wall_time();
   fmt::print("summary: {} steps to t = {:.6g} s in {:.2f} s wall ({} threads); {:.3g} particle-steps/s; {} frames -> {}\n",
@@ -139,7 +187,7 @@ int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
                f->coarse_fallbacks(), f->solves());
   if (!sim.validation().empty()) {
     const auto results = sim.validation().results();
-    out.write_validation(results, wall, sim.steps());
+    if (!out.failed()) out.write_validation(results, wall, sim.steps());
     if (print_validation(results, wall) && status == 0) status = 4;
   }
   double staged = 0;
@@ -187,10 +235,19 @@ int main(int argc, char** argv) {
   study_cmd->add_option("study", study_path, "study file (YAML; docs/studies.md)")->required();
   bool study_check = false;
   study_cmd->add_flag("--check", study_check, "check the study and every combination's scene, run nothing");
+  CLI::App* unlock_cmd = app.add_subcommand(
+      "unlock", "clear the mark a killed run leaves in its HDF5 file, so that any reader opens it (docs/output.md)");
+  std::string unlock_path;
+  unlock_cmd->add_option("file", unlock_path, "the run's HDF5 file")->required()->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);
 
   try {
+    if (unlock_cmd->parsed()) {
+      unlock_output(unlock_path);
+      fmt::print("{}: unlocked\n", unlock_path);
+      return 0;
+    }
     if (study_cmd->parsed()) {
       const Study study = load_study(study_path);
       if (!study_check) return run_study(study, std::filesystem::read_symlink("/proc/self/exe").string());
@@ -209,10 +266,14 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (out_path.empty()) out_path = scene.output.file;
+    install_stop_handlers();
     return with_dimension(scene.dimension, [&]<int Dim>() { return run<Dim>(scene, out_path, energy_budget); });
   } catch (const SceneError& e) {
     fmt::print(stderr, "flotsam: {}\n", e.what());
     return 2;
+  } catch (const H5::Exception& e) {  // the output's own errors are messages; this is the last resort
+    fmt::print(stderr, "flotsam: HDF5 error in {}: {}\n", e.getFuncName(), e.getDetailMsg());
+    return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "flotsam: {}\n", e.what());
     return 1;

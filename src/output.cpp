@@ -3,9 +3,14 @@
 #include <H5Cpp.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
+#include <unistd.h>
 
 #include "validation.hpp"
 
@@ -24,12 +29,50 @@ template <class T>
 void scalar_attribute(H5::H5Object& o, const std::string& name, const H5::PredType& type, T value) {
   o.createAttribute(name, type, H5::DataSpace(H5S_SCALAR)).write(type, &value);
 }
+
+std::string bytes_text(double b) {
+  const char* unit[] = {"B", "kB", "MB", "GB", "TB"};
+  int k = 0;
+  while (b >= 1000 && k < 4) b /= 1000, ++k;
+  return fmt::format("{:.3g} {}", b, unit[k]);
+}
+
+// A failed write (a full disk, the file removed, an I/O error): what failed and how much room is left.
+[[noreturn]] void write_failed(const std::string& path, const std::string& detail) {
+  std::error_code ec;
+  const auto space = std::filesystem::space(std::filesystem::absolute(path).parent_path(), ec);
+  throw std::runtime_error(fmt::format("writing the output {} failed ({}){}; the frames written before it are readable",
+                                       path, detail, ec ? "" : fmt::format(", {} free on its disk", bytes_text(space.available))));
+}
 }  // namespace
 
+std::string format_bytes(double bytes) { return bytes_text(bytes); }
+
+void check_output_path(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::absolute(path).parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec))
+    throw std::runtime_error(fmt::format("output {}: the directory {} does not exist", path, dir.string()));
+  if (access(dir.c_str(), W_OK) != 0)
+    throw std::runtime_error(fmt::format("output {}: cannot write in {} ({})", path, dir.string(), std::strerror(errno)));
+  if (fs::is_directory(path, ec)) throw std::runtime_error(fmt::format("output {}: is a directory", path));
+}
+
 struct Output::Impl {
-  explicit Impl(const std::string& path) : file(path, H5F_ACC_TRUNC), frames(file.createGroup("/frames")) {}
+  explicit Impl(const std::string& path) : file(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, swmr_access()) {}
+  // SWMR needs the latest file format (superblock 3)
+  static H5::FileAccPropList swmr_access() {
+    H5::FileAccPropList fapl;
+    fapl.setLibverBounds(H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+    return fapl;
+  }
   H5::H5File file;
-  H5::Group frames;
+  bool writing = false;  // SWMR writing started: no new objects
+  H5::DataSet frame_time, frame_offset, frame_count;
+  std::vector<std::pair<std::string, H5::DataSet>> frame_fields;  // the scene's output.fields, in order
+  H5::DataSet frame_body;
+  bool has_body = false;
   H5::DataSet stats[stat_count];
   hsize_t stat_rows = 0;
   H5::DataSet coupling, coupling_residual, coupling_ppe;
@@ -37,11 +80,20 @@ struct Output::Impl {
   hsize_t probe_rows = 0;
   std::vector<std::array<H5::DataSet, 8>> body_sets;  // time, position, orientation, ... per body
   hsize_t body_rows = 0;
+  // /validation/<name>: the series, then the scalars written at the end
+  struct ValidationSets {
+    std::string name;
+    H5::DataSet series[5];
+    H5::DataSet rms, max, error, peak, passed, points, wall_time, steps, note;
+  };
+  std::vector<ValidationSets> validation;
 };
 
 namespace {
-H5::DataSet growing_dataset(H5::Group& g, const char* name, const H5::PredType& type) {
-  hsize_t dims = 0, maxdims = H5S_UNLIMITED, chunk = 4096;
+constexpr hsize_t frame_chunk = 16384;  // rows of a frame dataset's chunk
+
+H5::DataSet growing_dataset(H5::Group& g, const char* name, const H5::PredType& type, hsize_t chunk = 4096) {
+  hsize_t dims = 0, maxdims = H5S_UNLIMITED;
   H5::DSetCreatPropList prop;
   prop.setChunk(1, &chunk);
   return g.createDataSet(name, type, H5::DataSpace(1, &dims, &maxdims), prop);
@@ -58,24 +110,35 @@ void append(H5::DataSet& ds, const std::vector<T>& v, hsize_t start, const H5::P
 }
 bool is_ppe(int k) { return k == 5 || k == 6; }
 
-H5::DataSet growing_table(H5::Group& g, const char* name, hsize_t columns) {
-  hsize_t dims[2] = {0, columns}, maxdims[2] = {H5S_UNLIMITED, columns}, chunk[2] = {1024, columns};
+H5::DataSet growing_table(H5::Group& g, const char* name, hsize_t columns, hsize_t rows = 1024) {
+  hsize_t dims[2] = {0, columns}, maxdims[2] = {H5S_UNLIMITED, columns}, chunk[2] = {rows, columns};
   H5::DSetCreatPropList prop;
   prop.setChunk(2, chunk);
   return g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims, maxdims), prop);
 }
 
-void append_rows(H5::DataSet& ds, const std::vector<double>& v, hsize_t start, hsize_t columns) {
+template <class T = double>
+void append_rows(H5::DataSet& ds, const std::vector<T>& v, hsize_t start, hsize_t columns,
+                 const H5::PredType& type = H5::PredType::NATIVE_DOUBLE) {
   const hsize_t rows = v.size() / columns;
   hsize_t total[2] = {start + rows, columns}, offset[2] = {start, 0}, count[2] = {rows, columns};
   ds.extend(total);
   H5::DataSpace file_space = ds.getSpace();
   file_space.selectHyperslab(H5S_SELECT_SET, count, offset);
   H5::DataSpace mem(2, count);
-  ds.write(v.data(), H5::PredType::NATIVE_DOUBLE, mem, file_space);
+  ds.write(v.data(), type, mem, file_space);
 }
 const char* body_columns[] = {"position", "orientation", "velocity", "angular_velocity", "force", "torque",
                               "contact_force"};
+
+// A scalar written once at the end: its storage made now, so that the write is raw data only (SWMR).
+H5::DataSet scalar_dataset(H5::Group& g, const char* name, const H5::DataType& type) {
+  H5::DSetCreatPropList prop;
+  prop.setAllocTime(H5D_ALLOC_TIME_EARLY);
+  return g.createDataSet(name, type, H5::DataSpace(H5S_SCALAR), prop);
+}
+constexpr std::size_t note_length = 512;  // bytes of /validation/<name>/note, a fixed-length string
+const char* validation_series[] = {"time", "value", "reference_time", "reference_value", "run_value"};
 }  // namespace
 
 Output::Output(const std::string& path, const RunAttributes& a, const std::vector<std::string>& fields)
@@ -104,6 +167,49 @@ Output::Output(const std::string& path, const RunAttributes& a, const std::vecto
     if (is_ppe(k) && !pressure_solve_) continue;
     impl_->stats[k] = growing_dataset(stats, stat_names[k], k == 5 ? H5::PredType::NATIVE_INT : H5::PredType::NATIVE_DOUBLE);
   }
+  // The frames, one after the other in each dataset: frame k is rows offset[k] .. offset[k] + count[k].
+  H5::Group frames = f.createGroup("/frames");
+  impl_->frame_time = growing_dataset(frames, "time", H5::PredType::NATIVE_DOUBLE);
+  impl_->frame_offset = growing_dataset(frames, "offset", H5::PredType::NATIVE_UINT64);
+  impl_->frame_count = growing_dataset(frames, "count", H5::PredType::NATIVE_UINT64);
+  for (const auto& name : fields_) {
+    H5::DataSet ds;
+    if (name == "position" || name == "velocity") ds = growing_table(frames, name.c_str(), dimension_, frame_chunk);
+    else if (name == "kind") ds = growing_dataset(frames, "kind", H5::PredType::NATIVE_UINT8, frame_chunk);
+    else ds = growing_dataset(frames, name.c_str(), H5::PredType::NATIVE_DOUBLE, frame_chunk);
+    impl_->frame_fields.emplace_back(name, ds);
+  }
+}
+
+void Output::ensure_body_field() {
+  if (impl_->has_body) return;
+  H5::Group frames = impl_->file.openGroup("/frames");
+  impl_->frame_body = growing_dataset(frames, "body", H5::PredType::NATIVE_INT32, frame_chunk);
+  impl_->has_body = true;
+}
+
+void Output::start_writing() {
+  if (impl_->writing) return;
+  impl_->file.flush(H5F_SCOPE_GLOBAL);
+  if (H5Fstart_swmr_write(impl_->file.getId()) < 0)
+    throw std::runtime_error(fmt::format("{}: HDF5 could not start single-writer/multiple-reader writing", path_));
+  impl_->writing = true;
+}
+
+void unlock_output(const std::string& path) {
+  H5::Exception::dontPrint();
+  H5::FileAccPropList fapl;
+  fapl.setLibverBounds(H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+  // HDF5's own h5clear sets this property of the file-access list (HDF5 1.10: H5F_ACS_CLEAR_STATUS_FLAGS_NAME)
+  hbool_t clear = true;
+  if (H5Pset(fapl.getId(), "clear_status_flags", &clear) < 0)
+    throw std::runtime_error("this HDF5 library cannot clear a file's status flags");
+  try {
+    H5::H5File f(path, H5F_ACC_RDWR, H5::FileCreatPropList::DEFAULT, fapl);
+    f.close();
+  } catch (const H5::Exception& e) {
+    throw std::runtime_error(fmt::format("{}: cannot open it as an HDF5 file ({})", path, e.getDetailMsg()));
+  }
 }
 
 void Output::declare_coupling() {
@@ -131,6 +237,7 @@ void Output::declare_probes(const std::vector<ProbeAttributes>& probes) {
 
 void Output::declare_bodies(const std::vector<BodyAttributes>& bodies) {
   if (bodies.empty()) return;
+  ensure_body_field();
   H5::Group group = impl_->file.createGroup("/bodies");
   for (const auto& b : bodies) {
     H5::Group g = group.createGroup(b.name);
@@ -156,6 +263,7 @@ void Output::declare_bodies(const std::vector<BodyAttributes>& bodies) {
 
 void Output::declare_obstacles(const std::vector<std::pair<std::string, std::string>>& name_shape, int first_index) {
   if (name_shape.empty()) return;
+  ensure_body_field();
   H5::Group group = impl_->file.createGroup("/obstacles");
   for (std::size_t k = 0; k < name_shape.size(); ++k) {
     H5::Group g = group.createGroup(name_shape[k].first);
@@ -180,88 +288,169 @@ Output::~Output() {
     flush();
   } catch (...) {
   }
+  // Closed here, each in its own try: after a failed write (a full disk) HDF5's own destructors would
+  // print a line for every dataset they could not close.
+  auto close = [](H5::DataSet& d) {
+    try {
+      d.close();
+    } catch (...) {
+    }
+  };
+  close(impl_->frame_time), close(impl_->frame_offset), close(impl_->frame_count), close(impl_->frame_body);
+  for (auto& [name, d] : impl_->frame_fields) close(d);
+  for (auto& d : impl_->stats) close(d);
+  close(impl_->coupling), close(impl_->coupling_residual), close(impl_->coupling_ppe);
+  for (auto& d : impl_->probe_time) close(d);
+  for (auto& d : impl_->probe_value) close(d);
+  for (auto& sets : impl_->body_sets)
+    for (auto& d : sets) close(d);
+  for (auto& v : impl_->validation) {
+    for (auto& d : v.series) close(d);
+    for (H5::DataSet* d : {&v.rms, &v.max, &v.error, &v.peak, &v.passed, &v.points, &v.wall_time, &v.steps, &v.note}) close(*d);
+  }
+  try {
+    impl_->file.close();
+  } catch (...) {
+  }
+}
+
+// The writes' HDF5 errors as messages that say which file failed and how much room its disk has left.
+// After one, the file takes nothing more: what it holds stays as it was at its last good flush.
+template <class F>
+void Output::guarded(F&& write) {
+  if (failed_) return;
+  try {
+    write();
+  } catch (const H5::Exception& e) {
+    failed_ = true;
+    write_failed(path_, e.getDetailMsg());
+  } catch (...) {
+    failed_ = true;
+    throw;
+  }
+}
+
+void Output::flush() {
+  guarded([&] { flush_now(); });
 }
 
 template <int Dim>
 void Output::write_frame(double time, const Particles<Dim>& p) {
-  const std::size_t n = p.size();
-  by_id_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) by_id_[p.id[i]] = static_cast<std::uint32_t>(i);
-  H5::Group g = impl_->frames.createGroup(fmt::format("{:06d}", frame_times_.size()));
-  scalar_attribute(g, "time", H5::PredType::NATIVE_DOUBLE, time);
-  auto write_vectors = [&](const char* name, const std::vector<Vec<Dim>>& v) {
-    buffer_.resize(n * Dim);
-    for (std::size_t k = 0; k < n; ++k)
-      for (int d = 0; d < Dim; ++d) buffer_[k * Dim + d] = v[by_id_[k]][d];
-    hsize_t dims[2] = {n, Dim};
-    g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims))
-        .write(buffer_.data(), H5::PredType::NATIVE_DOUBLE);
-  };
-  auto write_scalars = [&](const char* name, const std::vector<double>& v) {
-    buffer_.resize(n);
-    for (std::size_t k = 0; k < n; ++k) buffer_[k] = v[by_id_[k]];
-    hsize_t dims = n;
-    g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &dims))
-        .write(buffer_.data(), H5::PredType::NATIVE_DOUBLE);
-  };
-  for (const auto& f : fields_) {
-    if (f == "position") write_vectors("position", p.position);
-    if (f == "velocity") write_vectors("velocity", p.velocity);
-    if (f == "pressure") write_scalars("pressure", p.pressure);
-    if (f == "density") write_scalars("density", p.density);
-    if (f == "kind") {
-      std::vector<std::uint8_t> k(n);
-      for (std::size_t i = 0; i < n; ++i) k[i] = static_cast<std::uint8_t>(p.kind[by_id_[i]]);
-      hsize_t dims = n;
-      g.createDataSet("kind", H5::PredType::NATIVE_UINT8, H5::DataSpace(1, &dims))
-          .write(k.data(), H5::PredType::NATIVE_UINT8);
-    }
-  }
-  if (bodies_ + obstacles_ > 0) {  // each particle's body index (obstacles after the bodies), -1 for water and walls
-    std::vector<std::int32_t> b(n);
-    for (std::size_t i = 0; i < n; ++i) b[i] = p.body[by_id_[i]];
-    hsize_t dims = n;
-    g.createDataSet("body", H5::PredType::NATIVE_INT32, H5::DataSpace(1, &dims)).write(b.data(), H5::PredType::NATIVE_INT32);
-  }
-  frame_times_.push_back(time);
-  frame_sizes_.push_back(n);
-  flush();
-  write_xdmf();
+  guarded([&] { write_frame_now(time, p); });
 }
 
 void Output::write_validation(const std::vector<ValidationResult>& results, double wall_time, std::size_t steps) {
-  if (results.empty()) return;
-  H5::Group group = impl_->file.createGroup("/validation");
-  auto series = [](H5::Group& g, const char* name, const std::vector<double>& v) {
-    hsize_t n = v.size();
-    g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &n)).write(v.data(), H5::PredType::NATIVE_DOUBLE);
+  guarded([&] { write_validation_now(results, wall_time, steps); });
+}
+
+template <int Dim>
+void Output::write_frame_now(double time, const Particles<Dim>& p) {
+  start_writing();
+  const std::size_t n = p.size();
+  const hsize_t start = frame_rows_;
+  by_id_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) by_id_[p.id[i]] = static_cast<std::uint32_t>(i);
+  auto vectors = [&](H5::DataSet& ds, const std::vector<Vec<Dim>>& v) {
+    buffer_.resize(n * Dim);
+    for (std::size_t k = 0; k < n; ++k)
+      for (int d = 0; d < Dim; ++d) buffer_[k * Dim + d] = v[by_id_[k]][d];
+    append_rows(ds, buffer_, start, Dim);
   };
-  for (const auto& r : results) {
+  auto scalars = [&](H5::DataSet& ds, const std::vector<double>& v) {
+    buffer_.resize(n);
+    for (std::size_t k = 0; k < n; ++k) buffer_[k] = v[by_id_[k]];
+    append(ds, buffer_, start, H5::PredType::NATIVE_DOUBLE);
+  };
+  for (auto& [name, ds] : impl_->frame_fields) {
+    if (name == "position") vectors(ds, p.position);
+    if (name == "velocity") vectors(ds, p.velocity);
+    if (name == "pressure") scalars(ds, p.pressure);
+    if (name == "density") scalars(ds, p.density);
+    if (name == "kind") {
+      std::vector<std::uint8_t> k(n);
+      for (std::size_t i = 0; i < n; ++i) k[i] = static_cast<std::uint8_t>(p.kind[by_id_[i]]);
+      append(ds, k, start, H5::PredType::NATIVE_UINT8);
+    }
+  }
+  if (impl_->has_body) {  // each particle's body index (obstacles after the bodies), -1 for water and walls
+    std::vector<std::int32_t> b(n);
+    for (std::size_t i = 0; i < n; ++i) b[i] = p.body[by_id_[i]];
+    append(impl_->frame_body, b, start, H5::PredType::NATIVE_INT32);
+  }
+  // The frame's rows, then its offset and count, then (once they are on disk) its time, the record that
+  // the frame is whole: a reader of a killed run's file takes the frames that /frames/time lists.
+  const hsize_t frame = frame_times_.size();
+  append(impl_->frame_offset, std::vector<std::uint64_t>{static_cast<std::uint64_t>(start)}, frame, H5::PredType::NATIVE_UINT64);
+  append(impl_->frame_count, std::vector<std::uint64_t>{static_cast<std::uint64_t>(n)}, frame, H5::PredType::NATIVE_UINT64);
+  flush_now();
+  append(impl_->frame_time, std::vector<double>{time}, frame, H5::PredType::NATIVE_DOUBLE);
+  impl_->file.flush(H5F_SCOPE_GLOBAL);
+  frame_rows_ += n;
+  frame_times_.push_back(time);
+  frame_sizes_.push_back(n);
+  write_xdmf();
+}
+
+void Output::declare_validation(const std::vector<ValidationResult>& entries) {
+  if (entries.empty()) return;
+  H5::Group group = impl_->file.createGroup("/validation");
+  const H5::StrType note_type(H5::PredType::C_S1, note_length);
+  for (const auto& r : entries) {
     H5::Group g = group.createGroup(r.name);
     string_attribute(g, "quantity", r.what);
     string_attribute(g, "unit", r.unit);
-    string_attribute(g, "note", r.note);
     string_attribute(g, "measure", r.measure);
-    scalar_attribute(g, "rms_error", H5::PredType::NATIVE_DOUBLE, r.rms);
-    scalar_attribute(g, "max_error", H5::PredType::NATIVE_DOUBLE, r.max);
-    scalar_attribute(g, "error", H5::PredType::NATIVE_DOUBLE, r.error);
     scalar_attribute(g, "tolerance", H5::PredType::NATIVE_DOUBLE, r.tolerance);
     scalar_attribute(g, "relative", H5::PredType::NATIVE_INT, static_cast<int>(r.relative));
-    scalar_attribute(g, "reference_peak", H5::PredType::NATIVE_DOUBLE, r.scale);
-    scalar_attribute(g, "passed", H5::PredType::NATIVE_INT, static_cast<int>(r.passed));
-    scalar_attribute(g, "points", H5::PredType::NATIVE_INT, static_cast<int>(r.points));
-    scalar_attribute(g, "wall_time", H5::PredType::NATIVE_DOUBLE, wall_time);
-    scalar_attribute(g, "steps", H5::PredType::NATIVE_INT, static_cast<int>(steps));
-    series(g, "time", r.time);
-    series(g, "value", r.value);
-    series(g, "reference_time", r.reference_time);
-    series(g, "reference_value", r.reference_value);
-    series(g, "run_value", r.run_value);
+    Impl::ValidationSets v;
+    v.name = r.name;
+    for (int k = 0; k < 5; ++k) v.series[k] = growing_dataset(g, validation_series[k], H5::PredType::NATIVE_DOUBLE);
+    v.rms = scalar_dataset(g, "rms_error", H5::PredType::NATIVE_DOUBLE);
+    v.max = scalar_dataset(g, "max_error", H5::PredType::NATIVE_DOUBLE);
+    v.error = scalar_dataset(g, "error", H5::PredType::NATIVE_DOUBLE);
+    v.peak = scalar_dataset(g, "reference_peak", H5::PredType::NATIVE_DOUBLE);
+    v.passed = scalar_dataset(g, "passed", H5::PredType::NATIVE_INT);
+    v.points = scalar_dataset(g, "points", H5::PredType::NATIVE_INT);
+    v.wall_time = scalar_dataset(g, "wall_time", H5::PredType::NATIVE_DOUBLE);
+    v.steps = scalar_dataset(g, "steps", H5::PredType::NATIVE_INT);
+    v.note = scalar_dataset(g, "note", note_type);
+    impl_->validation.push_back(std::move(v));
+  }
+}
+
+void Output::write_validation_now(const std::vector<ValidationResult>& results, double wall_time, std::size_t steps) {
+  start_writing();
+  for (const auto& r : results) {
+    auto it = std::find_if(impl_->validation.begin(), impl_->validation.end(),
+                           [&](const Impl::ValidationSets& v) { return v.name == r.name; });
+    if (it == impl_->validation.end())
+      throw std::logic_error(fmt::format("validation entry '{}' was not declared before the run", r.name));
+    const std::vector<double>* series[] = {&r.time, &r.value, &r.reference_time, &r.reference_value, &r.run_value};
+    for (int k = 0; k < 5; ++k) {
+      hsize_t rows = 0;
+      it->series[k].getSpace().getSimpleExtentDims(&rows);
+      if (rows == 0 && !series[k]->empty()) append(it->series[k], *series[k], 0, H5::PredType::NATIVE_DOUBLE);
+    }
+    const int passed = r.passed, points = static_cast<int>(r.points), step_count = static_cast<int>(steps);
+    it->rms.write(&r.rms, H5::PredType::NATIVE_DOUBLE);
+    it->max.write(&r.max, H5::PredType::NATIVE_DOUBLE);
+    it->error.write(&r.error, H5::PredType::NATIVE_DOUBLE);
+    it->peak.write(&r.scale, H5::PredType::NATIVE_DOUBLE);
+    it->passed.write(&passed, H5::PredType::NATIVE_INT);
+    it->points.write(&points, H5::PredType::NATIVE_INT);
+    it->wall_time.write(&wall_time, H5::PredType::NATIVE_DOUBLE);
+    it->steps.write(&step_count, H5::PredType::NATIVE_INT);
+    std::string note = r.note.substr(0, note_length);
+    note.resize(note_length, '\0');
+    it->note.write(note.data(), H5::StrType(H5::PredType::C_S1, note_length));
   }
   impl_->file.flush(H5F_SCOPE_GLOBAL);
 }
 
-void Output::flush() {
+void Output::flush_now() {
+  // Each group's `time` is its commit record: appended after the other datasets are on disk, so that a
+  // reader of a killed run's file finds at least as many rows in every dataset as `time` has.
+  std::vector<std::function<void()>> commits;
   if (!pending_.empty()) {
     const hsize_t start = impl_->stat_rows, rows = pending_.size();
     for (int k = 0; k < stat_count; ++k) {
@@ -278,7 +467,8 @@ void Output::flush() {
                                 s.water_volume};
           v[r] = all[k];
         }
-        append(impl_->stats[k], v, start, H5::PredType::NATIVE_DOUBLE);
+        if (k == 0) commits.push_back([this, v, start] { append(impl_->stats[0], v, start, H5::PredType::NATIVE_DOUBLE); });
+        else append(impl_->stats[k], v, start, H5::PredType::NATIVE_DOUBLE);
       }
     }
     if (coupling_) {
@@ -303,7 +493,7 @@ void Output::flush() {
       v.resize(rows * w);
       for (std::size_t r = 0; r < rows; ++r)
         for (std::size_t k = 0; k < w; ++k) v[r * w + k] = pending_probes_[r * stride + column + k];
-      append(impl_->probe_time[q], t, impl_->probe_rows, H5::PredType::NATIVE_DOUBLE);
+      commits.push_back([this, t, q, start = impl_->probe_rows] { append(impl_->probe_time[q], t, start, H5::PredType::NATIVE_DOUBLE); });
       if (w == 1) append(impl_->probe_value[q], v, impl_->probe_rows, H5::PredType::NATIVE_DOUBLE);
       else append_rows(impl_->probe_value[q], v, impl_->probe_rows, w);
     }
@@ -314,7 +504,7 @@ void Output::flush() {
     const std::size_t steps = pending_body_time_.size();
     for (std::size_t b = 0; b < bodies_; ++b) {
       auto& sets = impl_->body_sets[b];
-      append(sets[0], pending_body_time_, impl_->body_rows, H5::PredType::NATIVE_DOUBLE);
+      commits.push_back([&sets, t = pending_body_time_, start = impl_->body_rows] { append(sets[0], t, start, H5::PredType::NATIVE_DOUBLE); });
       for (int k = 0; k < 7; ++k) {
         const hsize_t cols = k == 1 ? 4 : 3;
         std::vector<double> v;
@@ -338,6 +528,9 @@ void Output::flush() {
     pending_bodies_.clear();
   }
   impl_->file.flush(H5F_SCOPE_GLOBAL);
+  if (commits.empty()) return;
+  for (auto& c : commits) c();
+  impl_->file.flush(H5F_SCOPE_GLOBAL);
 }
 
 void Output::write_xdmf() const {
@@ -349,26 +542,43 @@ void Output::write_xdmf() const {
     std::ofstream x(tmp);
     x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n<Domain>\n"
       << "<Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+    // each frame's rows of a dataset, as a hyperslab of it: start, stride and count per dimension
+    auto slab = [&](const std::string& name, std::size_t first, std::size_t n, int columns, const char* type, int bytes) {
+      const std::string dims = columns > 1 ? fmt::format("{} {}", n, columns) : fmt::format("{}", n);
+      const std::string all = columns > 1 ? fmt::format("{} {}", frame_rows_, columns) : fmt::format("{}", frame_rows_);
+      const std::string select = columns > 1 ? fmt::format("{} 0 1 1 {} {}", first, n, columns)
+                                             : fmt::format("{} 1 {}", first, n);
+      return fmt::format(
+          "<DataItem ItemType=\"HyperSlab\" Dimensions=\"{}\" Type=\"HyperSlab\">"
+          "<DataItem Dimensions=\"3 {}\" Format=\"XML\">{}</DataItem>"
+          "<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:/frames/{}</DataItem>"
+          "</DataItem>",
+          dims, columns > 1 ? 2 : 1, select, all, type, bytes, h5, name);
+    };
+    std::size_t first = 0;
     for (std::size_t f = 0; f < frame_times_.size(); ++f) {
       const std::size_t n = frame_sizes_[f];  // water that spills out of the tank leaves later frames
-      const std::string g = fmt::format("{}:/frames/{:06d}", h5, f);
       x << fmt::format("<Grid Name=\"frame{:06d}\" GridType=\"Uniform\">\n<Time Value=\"{:.9g}\"/>\n", f, frame_times_[f]);
       x << fmt::format("<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n);
-      x << fmt::format("<Geometry GeometryType=\"{}\"><DataItem Dimensions=\"{} {}\" NumberType=\"Float\" "
-                       "Precision=\"8\" Format=\"HDF\">{}/position</DataItem></Geometry>\n",
-                       dimension_ == 2 ? "XY" : "XYZ", n, dimension_, g);
+      x << fmt::format("<Geometry GeometryType=\"{}\">{}</Geometry>\n", dimension_ == 2 ? "XY" : "XYZ",
+                       slab("position", first, n, dimension_, "Float", 8));
       for (const auto& name : fields_) {
         if (name == "position") continue;
         const bool vec = name == "velocity";
         const bool kind = name == "kind";
-        x << fmt::format("<Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\"><DataItem Dimensions=\"{}{}\" "
-                         "NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}/{}</DataItem></Attribute>\n",
-                         name, vec ? "Vector" : "Scalar", n, vec ? fmt::format(" {}", dimension_) : "",
-                         kind ? "UChar" : "Float", kind ? 1 : 8, g, name);
+        x << fmt::format("<Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">{}</Attribute>\n", name,
+                         vec ? "Vector" : "Scalar", slab(name, first, n, vec ? dimension_ : 1, kind ? "UChar" : "Float", kind ? 1 : 8));
       }
       x << "</Grid>\n";
+      first += n;
     }
     x << "</Grid>\n</Domain>\n</Xdmf>\n";
+    x.close();
+    if (!x) {  // a full disk: keep the last whole sidecar
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      write_failed(xpath.string(), "the XDMF sidecar could not be written");
+    }
   }
   std::filesystem::rename(tmp, xpath);
 }

@@ -1,6 +1,11 @@
 // One HDF5 file per run (layout in docs/output.md) and its XDMF sidecar for ParaView.
 // Frames are written in particle-id order, so a particle keeps its row from frame to frame.
-// The file is flushed after every frame: a killed run leaves every frame written before it readable.
+// Crash safety: the file is HDF5's single-writer/multiple-reader (SWMR) format. Every group, dataset
+// and attribute is made before the first frame; from then on datasets only grow and take values, and
+// HDF5 orders its writes so that the file on disk is whole at every moment. A run killed at any point
+// leaves a file that opens with SWMR reading (h5py: swmr=True), holding every frame flushed before it;
+// `flotsam unlock` clears the writer's mark so that any reader opens it. (Frames as groups of their
+// own, the first layout, lost every frame in 2 of 300 kills during a write.)
 #pragma once
 #include <array>
 #include <memory>
@@ -66,16 +71,31 @@ class Output {
   // Obstacles: /obstacles/<name> with attributes `shape` and `body_index`, the index their particles
   // carry in the frames' `body` dataset (after the bodies'); no datasets (their forces are probes).
   void declare_obstacles(const std::vector<std::pair<std::string, std::string>>& name_shape, int first_index);
+  // /validation/<name> for each entry (name, what, unit, measure, relative and tolerance as given);
+  // write_validation fills them in at the end.
+  void declare_validation(const std::vector<ValidationResult>& entries);
   void record_bodies(double time, const std::vector<BodyRow>& rows);
   // /validation/<name>: the run's samples (time, value), the compared points (reference_time,
   // reference_value, run_value) and the errors as attributes, with the run's wall time and steps.
   void write_validation(const std::vector<ValidationResult>& results, double wall_time, std::size_t steps);
+  // The file takes no new object after this; write_frame starts it if it has not been.
+  void start_writing();
   void flush();  // statistics rows, then the HDF5 buffers to disk
   std::size_t frames() const { return frame_times_.size(); }
+  double last_frame_time() const { return frame_times_.empty() ? -1.0 : frame_times_.back(); }
+  bool failed() const { return failed_; }  // a write failed (a full disk): the file holds what it held before
   const std::string& path() const { return path_; }
 
  private:
   void write_xdmf() const;
+  void ensure_body_field();
+  void flush_now();
+  template <class F>
+  void guarded(F&& write);
+  bool failed_ = false;  // a write failed: nothing more is written
+  template <int Dim>
+  void write_frame_now(double time, const Particles<Dim>& p);
+  void write_validation_now(const std::vector<ValidationResult>& results, double wall_time, std::size_t steps);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
@@ -84,6 +104,7 @@ class Output {
   std::vector<std::string> fields_;
   std::vector<double> frame_times_;
   std::vector<std::size_t> frame_sizes_;  // particles per frame
+  std::size_t frame_rows_ = 0;            // rows of the frames' datasets, all frames
   std::vector<StepStatistics> pending_;
   std::vector<double> pending_probes_;  // rows of (time, every probe's columns)
   std::vector<std::size_t> probe_widths_;
@@ -96,5 +117,13 @@ class Output {
   std::vector<std::uint32_t> by_id_;  // scratch: row of each id
   std::vector<double> buffer_;
 };
+
+// Before a run: the output's directory exists and can be written in; throws a message saying what is wrong.
+void check_output_path(const std::string& path);
+std::string format_bytes(double bytes);  // "3.1 GB"
+
+// Clears the mark HDF5 leaves in a file whose writer was killed ("file is already open for write"), so
+// that any reader opens it; the file's contents are not touched. Throws if it is not an HDF5 file.
+void unlock_output(const std::string& path);
 
 }  // namespace flotsam

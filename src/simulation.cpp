@@ -1,5 +1,7 @@
 #include "simulation.hpp"
 
+#include "stop_request.hpp"
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <omp.h>
@@ -507,6 +509,7 @@ void Simulation<Dim>::declare_output(Output& out) const {
     probes.push_back({probe.name, probe.kind, probe.reads_force() ? "N" : probe.kind == "pressure" ? "Pa" : "m",
                       probe.reads_force() ? 3u : 1u});
   out.declare_probes(probes);
+  out.declare_validation(validation_.declared());
   if (isph_ && bodies_ && bodies_->any_strong()) out.declare_coupling();
   if (!bodies_) return;
   const auto describe = [](const BodySpec& spec) {
@@ -804,6 +807,10 @@ void Simulation<Dim>::run(Output* output, const std::function<void(const RunProg
   double last_report = -1;
   try {
     while (time_ < end - 1e-12) {
+      if (const int signal = stop_signal(); signal != 0) {  // SIGINT or SIGTERM: between steps
+        stopped_by_ = signal;
+        break;
+      }
       step();
       wall_ = omp_get_wtime() - run_start_;
       if (progress && wall_ - last_report > 0.5) {
@@ -813,10 +820,17 @@ void Simulation<Dim>::run(Output* output, const std::function<void(const RunProg
     }
   } catch (...) {
     wall_ = omp_get_wtime() - run_start_;
-    if (output_) output_->flush();  // keep what was written readable
+    try {
+      if (output_) output_->flush();  // keep what was written readable
+    } catch (const std::exception&) {
+      // the run's own error is the one to report
+    }
     output_ = nullptr;
     throw;
   }
+  // a run asked to stop ends with a frame of where it stopped
+  if (stopped_by_ != 0 && output_ && output_->frames() > 0 && output_->last_frame_time() < time_)
+    output_->write_frame(time_, particles_);
   if (output_) output_->flush();
   output_ = nullptr;
 }

@@ -79,6 +79,8 @@ class Simulation {
   // a run whose gain passes the scene's health.energy_gain stops, as one whose bodies' contacts do
   // that much work (RigidBodies::contact_work).
   double energy_gain() const { return energy_gain_; }
+  // The signal that stopped the run between two steps (stop_request.hpp), 0 if none did.
+  int stopped_by() const { return stopped_by_; }
   double wall_time() const { return wall_; }
   double smoothing_length() const { return kernel_.h(); }
   const std::vector<double>& probe_values() const { return probe_values_; }  // as last sampled
@@ -162,6 +164,7 @@ class Simulation {
   int coupling_ppe_iterations_ = 0;  // CG iterations of all its pressure solves
   double coupling_residual_ = 0;  // and its last residual (m/s^2)
   CouplingShortfall shortfall_;
+  int stopped_by_ = 0;
 };
 
 // Calls f.template operator()<Dim>() with the scene's dimension.

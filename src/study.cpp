@@ -150,7 +150,7 @@ struct RunRecord {
 
 double read_double(const H5::Group& g, const char* name) {
   double v = std::nan("");
-  g.openAttribute(name).read(H5::PredType::NATIVE_DOUBLE, &v);
+  g.openDataSet(name).read(&v, H5::PredType::NATIVE_DOUBLE);
   return v;
 }
 
@@ -160,7 +160,7 @@ void read_results(RunRecord& r, const std::vector<std::string>& errors) {
   r.passed.assign(errors.size(), 0);
   H5::Exception::dontPrint();
   try {
-    H5::H5File f(r.output, H5F_ACC_RDONLY);
+    H5::H5File f(r.output, H5F_ACC_RDONLY | H5F_ACC_SWMR_READ);  // also the file of a run that was killed
     hsize_t n = 0;
     f.openDataSet("/stats/time").getSpace().getSimpleExtentDims(&n);
     r.steps = n;
@@ -170,7 +170,7 @@ void read_results(RunRecord& r, const std::vector<std::string>& errors) {
       r.rms[k] = read_double(g, "rms_error");
       r.max[k] = read_double(g, "max_error");
       int p = 0;
-      g.openAttribute("passed").read(H5::PredType::NATIVE_INT, &p);
+      g.openDataSet("passed").read(&p, H5::PredType::NATIVE_INT);
       r.passed[k] = p;
     }
   } catch (const H5::Exception&) {

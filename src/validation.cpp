@@ -143,6 +143,18 @@ void Validation<Dim>::sample(double time, const Particles<Dim>& p, const RigidBo
 }
 
 template <int Dim>
+std::vector<ValidationResult> Validation<Dim>::declared() const {
+  std::vector<ValidationResult> out;
+  for (const auto& e : entries_) {
+    ValidationResult r;
+    r.name = e.spec->name, r.what = e.what, r.unit = e.unit, r.tolerance = e.spec->tolerance;
+    r.relative = e.spec->relative, r.measure = e.spec->measure;
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+template <int Dim>
 std::vector<ValidationResult> Validation<Dim>::results() const {
   std::vector<ValidationResult> out;
   for (const auto& e : entries_) {

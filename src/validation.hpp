@@ -38,6 +38,8 @@ class Validation {
   void sample(double time, const Particles<Dim>& p, const RigidBodies<Dim>* bodies,
               const std::vector<double>& probe_values);
   std::vector<ValidationResult> results() const;
+  // Each entry's name, quantity, unit, measure, relative and tolerance: what the output declares before the run.
+  std::vector<ValidationResult> declared() const;
   bool empty() const { return entries_.empty(); }
   std::size_t size() const { return entries_.size(); }
 

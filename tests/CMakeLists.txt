@@ -34,12 +34,12 @@ add_test(NAME check_rejects_bad_scene COMMAND flotsam check ${CMAKE_CURRENT_SOUR
 set_tests_properties(check_rejects_bad_scene PROPERTIES WILL_FAIL TRUE)
 add_test(NAME check_names_line_of_bad_key COMMAND flotsam check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scene.yaml)
 set_tests_properties(check_names_line_of_bad_key PROPERTIES
-  PASS_REGULAR_EXPRESSION "bad_scene.yaml:5:3: fluid.spacng: unknown key; did you mean 'spacing'")
+  PASS_REGULAR_EXPRESSION "bad_scene.yaml:5:3: fluid.spacng: unknown key. did you mean 'spacing'")
 
 # ParaView reads the XDMF sidecar (only where ParaView's pvbatch is installed).
 find_program(PVBATCH pvbatch)
 if(PVBATCH)
-  add_test(NAME paraview_run COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.yaml
+  add_test(NAME paraview_run COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/water_entry_2d.yaml
     -o ${CMAKE_CURRENT_BINARY_DIR}/paraview_check.h5 --set time.end=0.02 --set output.every=0.01)
   set_tests_properties(paraview_run PROPERTIES FIXTURES_SETUP paraview_file)
   add_test(NAME paraview_reads_xdmf COMMAND ${PVBATCH} ${PROJECT_SOURCE_DIR}/tools/check_xdmf_paraview.py
@@ -90,3 +90,32 @@ if(DEBIAN_PYTHON)
   set_tests_properties(render_sequence_2d render_sequence_3d PROPERTIES FIXTURES_REQUIRED render_files
     PASS_REGULAR_EXPRESSION "3 frames -> ")
 endif()
+
+# Runs killed with SIGKILL at random moments, a frame written every step: each file must open with all
+# the frames it lists whole, and open for any reader after `flotsam unlock` (tools/kill_test.py,
+# docs/reliability.md). A dam break and a scene with a body and probes, 12 kills each.
+if(DEBIAN_PYTHON)
+  add_test(NAME killed_runs_leave_readable_files COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/kill_test.py
+    --program $<TARGET_FILE:flotsam> --runs 12 --seed 3)
+  add_test(NAME killed_runs_with_bodies_leave_readable_files COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/kill_test.py
+    --program $<TARGET_FILE:flotsam> --runs 12 --seed 4 --end 0.5 --scene ${PROJECT_SOURCE_DIR}/scenes/floating_box_2d.yaml)
+  # SIGTERM and SIGINT: the step finishes, a last frame, the file closed, exit status 143 and 130.
+  add_test(NAME terminated_runs_close_their_files COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/kill_test.py
+    --program $<TARGET_FILE:flotsam> --runs 3 --seed 5 --signal term --every 0.01 --end 0.5 --scene ${PROJECT_SOURCE_DIR}/scenes/floating_box_2d.yaml)
+  add_test(NAME interrupted_runs_close_their_files COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/kill_test.py
+    --program $<TARGET_FILE:flotsam> --runs 3 --seed 6 --signal int)
+endif()
+
+# An output that cannot be written is refused before the run, saying why: a missing directory, a disk
+# without room for what the run will write at the least (docs/reliability.md). A file that is not HDF5
+# cannot be unlocked.
+add_test(NAME run_refuses_a_missing_output_directory COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.yaml
+  -o /nonexistent_flotsam_dir/run.h5)
+set_tests_properties(run_refuses_a_missing_output_directory PROPERTIES
+  PASS_REGULAR_EXPRESSION "output /nonexistent_flotsam_dir/run.h5: the directory /nonexistent_flotsam_dir does not exist")
+add_test(NAME run_refuses_an_output_its_disk_cannot_hold COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/dam_break_3d.yaml
+  --set time.end=100 --set output.every=1e-6 --set time.max_dt=1e-6 -o ${CMAKE_CURRENT_BINARY_DIR}/too_big.h5)
+set_tests_properties(run_refuses_an_output_its_disk_cannot_hold PROPERTIES
+  PASS_REGULAR_EXPRESSION "the run will write at least 357 TB [(]100000001 frames of 54848 particles, and the statistics[)] and its disk has .* free. write fewer frames")
+add_test(NAME unlock_refuses_a_file_that_is_not_hdf5 COMMAND flotsam unlock ${PROJECT_SOURCE_DIR}/CMakeLists.txt)
+set_tests_properties(unlock_refuses_a_file_that_is_not_hdf5 PROPERTIES PASS_REGULAR_EXPRESSION "cannot open it as an HDF5 file")

@@ -34,6 +34,27 @@ std::string output_file(const std::string& name) {
   return (dir / name).string();
 }
 
+// A whole 1-D dataset.
+template <class T>
+std::vector<T> read_all(const H5::H5File& f, const std::string& name, const H5::PredType& type) {
+  H5::DataSet ds = f.openDataSet(name);
+  hsize_t n = 0;
+  ds.getSpace().getSimpleExtentDims(&n);
+  std::vector<T> v(n);
+  if (n > 0) ds.read(v.data(), type);
+  return v;
+}
+
+// Frame k's rows of a 1-D /frames dataset: rows offset[k] .. offset[k] + count[k].
+template <class T>
+std::vector<T> frame_rows(const H5::H5File& f, const std::string& field, std::size_t k, const H5::PredType& type) {
+  const auto offset = read_all<std::uint64_t>(f, "/frames/offset", H5::PredType::NATIVE_UINT64);
+  const auto count = read_all<std::uint64_t>(f, "/frames/count", H5::PredType::NATIVE_UINT64);
+  const std::vector<T> all = read_all<T>(f, "/frames/" + field, type);
+  return std::vector<T>(all.begin() + static_cast<std::ptrdiff_t>(offset.at(k)),
+                        all.begin() + static_cast<std::ptrdiff_t>(offset.at(k) + count.at(k)));
+}
+
 void run_with_output(Simulation<2>& sim, const std::string& path) {
   const Scene& scene = sim.scene();
   RunAttributes attr{"test", to_yaml(scene), "isph", 2, 1000.0, scene.fluid.spacing, sim.smoothing_length(), scene.gravity};
@@ -64,24 +85,28 @@ TEST_CASE("HDF5 output layout and XDMF sidecar", "[output]") {
   CHECK(dim == 2);
   for (const char* a : {"water_density", "spacing", "smoothing_length", "gravity", "program_version"})
     CHECK(f.attrExists(a));
-  // frames at t = 0, 0.02, 0.04 and the end 0.05
-  H5::Group frames = f.openGroup("/frames");
-  REQUIRE(frames.getNumObjs() == 4);
-  std::vector<double> times;
-  for (hsize_t k = 0; k < frames.getNumObjs(); ++k) {
-    H5::Group g = frames.openGroup(frames.getObjnameByIdx(k));
-    double t = -1;
-    g.openAttribute("time").read(H5::PredType::NATIVE_DOUBLE, &t);
-    times.push_back(t);
-    hsize_t dims[2] = {0, 0};
-    g.openDataSet("position").getSpace().getSimpleExtentDims(dims);
-    CHECK(dims[0] == particles);
-    CHECK(dims[1] == 2);
-    CHECK(g.exists("pressure"));
-    CHECK(g.exists("kind"));
-    CHECK_FALSE(g.exists("velocity"));  // not asked for, not written
-    CHECK_FALSE(g.exists("density"));
+  // frames at t = 0, 0.02, 0.04 and the end 0.05, one after the other in each dataset
+  const auto times = read_all<double>(f, "/frames/time", H5::PredType::NATIVE_DOUBLE);
+  const auto offset = read_all<std::uint64_t>(f, "/frames/offset", H5::PredType::NATIVE_UINT64);
+  const auto count = read_all<std::uint64_t>(f, "/frames/count", H5::PredType::NATIVE_UINT64);
+  REQUIRE(times.size() == 4);
+  REQUIRE(offset.size() == 4);
+  REQUIRE(count.size() == 4);
+  for (std::size_t k = 0; k < 4; ++k) {
+    CHECK(count[k] == particles);
+    CHECK(offset[k] == k * particles);
   }
+  hsize_t dims[2] = {0, 0};
+  f.openDataSet("/frames/position").getSpace().getSimpleExtentDims(dims);
+  CHECK(dims[0] == 4 * particles);
+  CHECK(dims[1] == 2);
+  CHECK(f.nameExists("/frames/pressure"));
+  CHECK(f.nameExists("/frames/kind"));
+  CHECK_FALSE(f.nameExists("/frames/velocity"));  // not asked for, not written
+  CHECK_FALSE(f.nameExists("/frames/density"));
+  // the hydrostatic pressure of the last frame: the deepest water near rho0 g H (H = 0.1 m)
+  const auto pressure = frame_rows<double>(f, "pressure", 3, H5::PredType::NATIVE_DOUBLE);
+  CHECK(*std::max_element(pressure.begin(), pressure.end()) > 500.0);
   CHECK(times[0] == 0.0);
   CHECK(times[1] == Approx(0.02).margin(2e-3));
   CHECK(times.back() == Approx(0.05));
@@ -91,17 +116,18 @@ TEST_CASE("HDF5 output layout and XDMF sidecar", "[output]") {
     f.openDataSet(std::string("/stats/") + c).getSpace().getSimpleExtentDims(&n);
     CHECK(n == steps);
   }
-  // every DataItem of the XDMF names an existing dataset with the declared dimensions
+  // every frame of the XDMF selects its own rows of an existing dataset of the declared dimensions
   std::ifstream x(std::filesystem::path(path).replace_extension(".xdmf"));
   REQUIRE(x);
   std::stringstream ss;
   ss << x.rdbuf();
   const std::string xml = ss.str();
-  const std::regex item(R"re(<DataItem Dimensions="([0-9 ]+)"[^>]*>run\.h5:([^<]+)</DataItem>)re");
+  const std::regex item(
+      R"re(<DataItem ItemType="HyperSlab" Dimensions="([0-9 ]+)" Type="HyperSlab"><DataItem Dimensions="3 [12]" Format="XML">([0-9 ]+)</DataItem><DataItem Dimensions="([0-9 ]+)"[^>]*>run\.h5:([^<]+)</DataItem></DataItem>)re");
   std::size_t items = 0;
   for (auto it = std::sregex_iterator(xml.begin(), xml.end(), item); it != std::sregex_iterator(); ++it, ++items) {
-    const std::string dataset = (*it)[2];
-    INFO(dataset);
+    const std::string dataset = (*it)[4];
+    INFO(dataset << ", item " << items);
     REQUIRE(f.nameExists(dataset));
     H5::DataSpace space = f.openDataSet(dataset).getSpace();
     std::vector<hsize_t> dims(space.getSimpleExtentNdims());
@@ -111,9 +137,17 @@ TEST_CASE("HDF5 output layout and XDMF sidecar", "[output]") {
       if (d) declared += ' ';
       declared += std::to_string(dims[d]);
     }
-    CHECK(declared == std::string((*it)[1]));
+    CHECK(declared == std::string((*it)[3]));
+    // start, stride and count: the frame's first row, every row, its particles
+    std::istringstream select{std::string((*it)[2])};
+    std::vector<std::uint64_t> v;
+    for (std::uint64_t u; select >> u;) v.push_back(u);
+    const std::size_t frame = items / 3;  // position, pressure, kind in each frame
+    REQUIRE(!v.empty());
+    CHECK(v[0] == offset[frame]);
+    CHECK(v[v.size() == 3 ? 2 : 4] == count[frame]);
   }
-  CHECK(items == 4 * 3);  // position, pressure, kind in each frame
+  CHECK(items == 4 * 3);
   std::filesystem::remove_all(std::filesystem::path(path).parent_path());
 }
 
@@ -165,10 +199,8 @@ output: { every: 0.005 }
   f.openDataSet("/stats/coupling_iterations").getSpace().getSimpleExtentDims(&n);
   CHECK(n == steps);
   // the body index in the frames: -1 but for the body's particles
-  H5::DataSet body = f.openDataSet("/frames/000000/body");
-  body.getSpace().getSimpleExtentDims(&n);
-  std::vector<std::int32_t> index(n);
-  body.read(index.data(), H5::PredType::NATIVE_INT32);
+  const auto index = frame_rows<std::int32_t>(f, "body", 0, H5::PredType::NATIVE_INT32);
+  n = index.size();
   CHECK(static_cast<std::size_t>(std::count(index.begin(), index.end(), 0)) == body_particles);
   CHECK(static_cast<std::size_t>(std::count(index.begin(), index.end(), -1)) == n - body_particles);
 }
@@ -209,11 +241,8 @@ output: { every: 0.005 }
   int index = -1;
   g.openAttribute("body_index").read(H5::PredType::NATIVE_INT, &index);
   CHECK(index == 1);
-  H5::DataSet body = f.openDataSet("/frames/000000/body");
+  const auto of = frame_rows<std::int32_t>(f, "body", 0, H5::PredType::NATIVE_INT32);
   hsize_t n = 0;
-  body.getSpace().getSimpleExtentDims(&n);
-  std::vector<std::int32_t> of(n);
-  body.read(of.data(), H5::PredType::NATIVE_INT32);
   CHECK(static_cast<std::size_t>(std::count(of.begin(), of.end(), 1)) == obstacle_particles);
   for (const char* name : {"push", "hits"}) {
     H5::DataSet v = f.openDataSet(std::string("/probes/") + name + "/value");
@@ -273,11 +302,9 @@ output: { every: 0.1, fields: [position, kind] }
   CHECK(water_before - water_after == spilled);
   CHECK(first > 0.3);  // the slosh builds up first
   H5::H5File f(path, H5F_ACC_RDONLY);
-  H5::Group frames = f.openGroup("/frames");
-  hsize_t first_n = 0, last_n = 0;
-  frames.openGroup("000000").openDataSet("kind").getSpace().getSimpleExtentDims(&first_n);
-  const std::string last = fmt::format("{:06d}", frames.getNumObjs() - 1);
-  frames.openGroup(last).openDataSet("kind").getSpace().getSimpleExtentDims(&last_n);
+  const auto count = read_all<std::uint64_t>(f, "/frames/count", H5::PredType::NATIVE_UINT64);
+  REQUIRE(count.size() > 1);
+  const hsize_t first_n = count.front(), last_n = count.back();
   CHECK(first_n - last_n == spilled);
   std::ifstream x(std::filesystem::path(path).replace_extension(".xdmf"));
   const std::string xdmf((std::istreambuf_iterator<char>(x)), std::istreambuf_iterator<char>());

@@ -187,7 +187,7 @@ TEST_CASE("a draft reads the waterline less the body's lowest point", "[validati
   CHECK(r.passed);
 }
 
-// /validation/<name> in the run's file: the errors as attributes, the samples and the compared points.
+// /validation/<name> in the run's file: the errors, the samples and the compared points.
 TEST_CASE("validation results are written to /validation/<name>", "[validation][output]") {
   Simulation<2> sim(load_scene_text(held_scene("  - { name: y, quantity: { body: box, value: position, component: y }, "
                                                "reference: { formula: '0.31' }, tolerance: 0.05 }\n"),
@@ -205,10 +205,10 @@ TEST_CASE("validation results are written to /validation/<name>", "[validation][
   H5::Group g = f.openGroup("/validation/y");
   double error = 0, tolerance = 0;
   int passed = -1, steps = 0;
-  g.openAttribute("error").read(H5::PredType::NATIVE_DOUBLE, &error);
+  g.openDataSet("error").read(&error, H5::PredType::NATIVE_DOUBLE);
   g.openAttribute("tolerance").read(H5::PredType::NATIVE_DOUBLE, &tolerance);
-  g.openAttribute("passed").read(H5::PredType::NATIVE_INT, &passed);
-  g.openAttribute("steps").read(H5::PredType::NATIVE_INT, &steps);
+  g.openDataSet("passed").read(&passed, H5::PredType::NATIVE_INT);
+  g.openDataSet("steps").read(&steps, H5::PredType::NATIVE_INT);
   CHECK(error == Approx(0.01 / 0.31).epsilon(1e-9));
   CHECK(tolerance == 0.05);
   CHECK(passed == 1);

@@ -72,7 +72,7 @@ def load(run, body, axis, release):
     """The body's name, times from its release, and angles (deg) of one run."""
     import h5py
 
-    with h5py.File(run, "r") as f:
+    with h5py.File(run, "r", swmr=True) as f:
         names = list(f["bodies"].keys()) if "bodies" in f else []
         if not names:
             sys.exit(f"{run}: no /bodies in this run")

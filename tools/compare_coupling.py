@@ -58,7 +58,7 @@ def relative_turn(q, r):
 
 
 def read(path):
-    with h5py.File(path, "r") as f:
+    with h5py.File(path, "r", swmr=True) as f:
         dim = int(f.attrs["dimension"]) if "dimension" in f.attrs else 3
         steps = len(f["stats/time"])
         sim_wall = float(f["stats/wall_time"][-1]) if steps else 0.0

@@ -19,7 +19,7 @@ def main():
     ap.add_argument("-o", "--output")
     ap.add_argument("--columns", default="dt,kinetic_energy,max_velocity,ppe_iterations,ppe_residual,water_volume")
     a = ap.parse_args()
-    with h5py.File(a.run, "r") as f:
+    with h5py.File(a.run, "r", swmr=True) as f:
         s = f["stats"]
         t = s["time"][:]
         cols = [c for c in a.columns.split(",") if c in s]

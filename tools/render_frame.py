@@ -11,9 +11,11 @@ import os
 import argparse
 import sys
 
-import h5py
 import matplotlib
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import run_file  # noqa: E402
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -21,19 +23,19 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 def frame_data(f, name, color):
     """One frame: positions, the colour field and its label, and the masks of water, walls, bodies, obstacles."""
-    fr = f["frames"][name]
-    x = fr["position"][:]
-    kind = fr["kind"][:] if "kind" in fr else np.zeros(len(x), dtype=np.uint8)
+    fr = run_file.frame(f, name)
+    x = fr["position"]
+    kind = fr["kind"] if "kind" in fr else np.zeros(len(x), dtype=np.uint8)
     if color == "pressure":
         if "pressure" not in fr:
             raise SystemExit(f"frame {name} has no pressure; use --color speed")
-        c, label = fr["pressure"][:], "pressure (Pa)"
+        c, label = fr["pressure"], "pressure (Pa)"
     else:
-        c, label = np.linalg.norm(fr["velocity"][:], axis=1), "speed (m/s)"
+        c, label = np.linalg.norm(fr["velocity"], axis=1), "speed (m/s)"
     water, wall, body = kind == 0, kind == 1, (kind == 2) | (kind == 3)  # 3: a passive solid's particles
     obstacle = np.zeros(len(x), dtype=bool)
     if "obstacles" in f and "body" in fr:  # an obstacle's particles carry its index after the bodies'
-        index = fr["body"][:]
+        index = fr["body"]
         for g in f["obstacles"].values():
             obstacle |= index == int(g.attrs["body_index"])
         body &= ~obstacle
@@ -57,7 +59,7 @@ def draw(ax, f, name, color, s, vmax=None):
     model = f.attrs["fluid_model"]
     if isinstance(model, bytes):
         model = model.decode()
-    ax.set_title(f"{model.upper()}  t = {fr.attrs['time']:.3f} s  ({water.sum()} water particles)")
+    ax.set_title(f"{model.upper()}  t = {fr.time:.3f} s  ({water.sum()} water particles)")
     return sc, label
 
 
@@ -67,8 +69,9 @@ def render(f, name, color, out, names=None, vmax=None, top=None):
     dim = int(f.attrs["dimension"])
     dx = float(f.attrs["spacing"])
     v = 2 if dim == 3 else 1
-    x0 = f["frames"][names[0]]["position"][:]
-    kind0 = f["frames"][names[0]]["kind"][:] if "kind" in f["frames"][names[0]] else np.zeros(len(x0))
+    first = run_file.frame(f, names[0])
+    x0 = first["position"]
+    kind0 = first["kind"] if "kind" in first else np.zeros(len(x0))
     box = x0[kind0 != 0] if (kind0 != 0).any() else x0  # the walls frame the picture, not the spray
     lo, hi = box.min(axis=0), box.max(axis=0)
     if top is not None:
@@ -102,8 +105,8 @@ def main():
     ap.add_argument("--vmax", type=float, help="top of the colour scale (default: each frame's largest)")
     ap.add_argument("--top", type=float, help="show the tank up to this height (m)")
     a = ap.parse_args()
-    with h5py.File(a.run, "r") as f:
-        names = sorted(f["frames"].keys())
+    with run_file.open_run(a.run) as f:
+        names = run_file.frame_names(f)
         if not names:
             print(f"{a.run}: no frames", file=sys.stderr)
             return 1
@@ -114,7 +117,7 @@ def main():
             print(f"{len(names)} frames -> {a.sequence}")
             return 0
         if a.times:
-            times = np.array([f["frames"][n].attrs["time"] for n in names])
+            times = f["frames"]["time"][:]
             picked = [names[int(np.argmin(np.abs(times - t)))] for t in a.times]
             out = a.output or a.run.rsplit(".", 1)[0] + "_panels.png"
             render(f, picked[0], a.color, out, picked, a.vmax, a.top)

@@ -19,7 +19,6 @@ import subprocess
 import sys
 import tempfile
 
-import h5py
 import matplotlib
 import numpy as np
 
@@ -28,6 +27,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import render_frame  # noqa: E402
+import run_file  # noqa: E402
 
 
 def render_3d(f, name, color, out, limits, max_points):
@@ -135,8 +135,8 @@ def main():
     ap.add_argument("--renderer", choices=["auto", "matplotlib", "paraview"], default="auto")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
-    with h5py.File(a.run, "r") as f:
-        names = sorted(f["frames"].keys())
+    with run_file.open_run(a.run) as f:
+        names = run_file.frame_names(f)
         if not names:
             print(f"{a.run}: no frames", file=sys.stderr)
             return 1
@@ -149,7 +149,7 @@ def main():
         if not use_paraview:
             limits = None
             if dim == 3:  # the first frame's extent (the tank and its walls) frames every picture
-                x0 = f["frames"][names[0]]["position"][:]
+                x0 = run_file.frame(f, names[0])["position"]
                 limits = (x0.min(axis=0), x0.max(axis=0))
             for k, name in enumerate(names):
                 if k % a.every:

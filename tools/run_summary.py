@@ -62,7 +62,7 @@ def main():
     a = ap.parse_args()
     for path in a.runs:
         try:
-            f = h5py.File(path, "r")
+            f = h5py.File(path, "r", swmr=True)
         except OSError as e:
             sys.exit(f"run_summary.py: cannot open {path}: {e}")
         with f:

@@ -138,7 +138,7 @@ def rest_figures(h5):
     import h5py
     import numpy as np
     out = {}
-    with h5py.File(h5, "r") as f:
+    with h5py.File(h5, "r", swmr=True) as f:
         v = f["stats/water_volume"][:]
         out["volume_change"] = 100 * (v[-1] - v[0]) / v[0]
         out["kinetic_end"] = float(f["stats/kinetic_energy"][-1])

@@ -21,7 +21,7 @@ def main():
     a = ap.parse_args()
     if a.window <= 0:
         sys.exit(f"stats_table.py: --window must be positive, got {a.window}")
-    with h5py.File(a.run, "r") as f:
+    with h5py.File(a.run, "r", swmr=True) as f:
         if "stats" not in f:
             sys.exit(f"{a.run}: no /stats group (not a flotsam run?)")
         s = f["stats"]

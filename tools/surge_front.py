@@ -9,8 +9,10 @@ import argparse
 import os
 import sys
 
-import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import run_file  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 DEFAULT_REF = os.path.join(HERE, "..", "tests", "data", "martin_moyce_1952_surge_front_n2_2.csv")
@@ -24,14 +26,14 @@ def read_reference(path):
 
 
 def front_history(path):
-    with h5py.File(path, "r") as f:
+    with run_file.open_run(path) as f:
         g = float(np.linalg.norm(f.attrs["gravity"]))
         times, fronts = [], []
-        for name in sorted(f["frames"].keys()):
-            fr = f["frames"][name]
-            kind = fr["kind"][:]
+        for name in run_file.frame_names(f):
+            fr = run_file.frame(f, name)
+            kind = fr["kind"]
             x = fr["position"][:, 0][kind == 0]
-            times.append(fr.attrs["time"])
+            times.append(fr.time)
             fronts.append(x.max())
     return g, np.array(times), np.array(fronts)
 

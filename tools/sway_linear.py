@@ -42,7 +42,7 @@ def main():
     ap.add_argument("--until", type=float, default=None, help="compare up to this time (s)")
     ap.add_argument("--plot")
     a = ap.parse_args()
-    with h5py.File(a.run, "r") as f:
+    with h5py.File(a.run, "r", swmr=True) as f:
         scene = yaml.safe_load(f.attrs["scene"])
         motion = scene["tank"].get("motion", {})
         if motion.get("kind") != "harmonic_translation":

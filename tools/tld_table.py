@@ -27,7 +27,7 @@ def main():
     a = ap.parse_args()
     import h5py
 
-    with h5py.File(a.run, "r") as f:
+    with h5py.File(a.run, "r", swmr=True) as f:
         names = list(f["bodies"].keys()) if "bodies" in f else []
         if not names:
             sys.exit(f"{a.run}: no /bodies in this run")

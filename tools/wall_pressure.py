@@ -50,7 +50,7 @@ def measures(T, p):
 
 
 def run_curve(path, probe, H):
-    with h5py.File(path, "r") as f:
+    with h5py.File(path, "r", swmr=True) as f:
         g = float(np.linalg.norm(f.attrs["gravity"]))
         rho = float(f.attrs["water_density"])
         model = f.attrs["fluid_model"]
