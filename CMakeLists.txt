@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(FLOTSAM_NATIVE "Optimise for the build machine's CPU" OFF)
 option(FLOTSAM_TESTS "Build the test suite" ON)
+option(FLOTSAM_FUZZ "Build the scene loader's libFuzzer target (clang; the fuzz preset)" OFF)
 
 # All dependencies come from Debian 12 packages; nothing is downloaded.
 find_package(OpenMP REQUIRED COMPONENTS CXX)
@@ -39,4 +40,7 @@ add_subdirectory(bench)
 if(FLOTSAM_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(FLOTSAM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

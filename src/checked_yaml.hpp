@@ -62,6 +62,9 @@ class Map {
  public:
   Map(const Context& c, const YAML::Node& n, std::string path) : c_(c), n_(n), path_(std::move(path)) {
     if (!n.IsMap()) fail(c, n, path_.empty() ? "scene" : path_, "expected a mapping (key: value), got " + show(n));
+    for (const auto& kv : n)  // the fuzzer's find: a sequence or a mapping as a key
+      if (!kv.first.IsScalar())
+        fail(c, kv.first, path_.empty() ? "scene" : path_, "expected a key (a name), got " + show(kv.first));
   }
   YAML::Node operator[](const std::string& key) {
     allowed_.push_back(key);

@@ -986,8 +986,12 @@ Scene load(const std::string& text, const std::string& file, const std::vector<s
     throw SceneError(fmt::format("{}:{}:{}: YAML syntax error: {}", file, e.mark.line + 1, e.mark.column + 1, e.msg));
   }
   if (!root.IsDefined() || root.IsNull()) throw SceneError(file + ": the scene file is empty");
-  for (const auto& o : overrides) apply_override(root, o, c);
-  return parse(root, c);
+  try {
+    for (const auto& o : overrides) apply_override(root, o, c);
+    return parse(root, c);
+  } catch (const YAML::Exception& e) {  // a conversion the checks did not foresee: still the file and line
+    throw SceneError(fmt::format("{}:{}:{}: {}", file, e.mark.line + 1, e.mark.column + 1, e.msg));
+  }
 }
 
 }  // namespace

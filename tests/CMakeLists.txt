@@ -119,3 +119,10 @@ set_tests_properties(run_refuses_an_output_its_disk_cannot_hold PROPERTIES
   PASS_REGULAR_EXPRESSION "the run will write at least 357 TB [(]100000001 frames of 54848 particles, and the statistics[)] and its disk has .* free. write fewer frames")
 add_test(NAME unlock_refuses_a_file_that_is_not_hdf5 COMMAND flotsam unlock ${PROJECT_SOURCE_DIR}/CMakeLists.txt)
 set_tests_properties(unlock_refuses_a_file_that_is_not_hdf5 PROPERTIES PASS_REGULAR_EXPRESSION "cannot open it as an HDF5 file")
+
+# A short run of the 2D flood: bodies resting on the floor (Bullet's contacts), an obstacle, probes, the
+# strong coupling. Under the sanitize preset it is the scene with bodies that AddressSanitizer and
+# UndefinedBehaviorSanitizer watch from end to end (docs/reliability.md).
+add_test(NAME short_run_with_bodies_and_contacts COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/flood_2d.yaml
+  --set time.end=0.03 --set output.every=0.01 -o ${CMAKE_CURRENT_BINARY_DIR}/short_flood.h5)
+set_tests_properties(short_run_with_bodies_and_contacts PROPERTIES PASS_REGULAR_EXPRESSION "summary: [0-9]+ steps to t = 0.03 s")

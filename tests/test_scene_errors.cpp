@@ -1,7 +1,9 @@
 // Every kind of scene error names the file, the line and the key.
 #include <catch2/catch.hpp>
 
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 
 #include "scene.hpp"
 #include "scene_error.hpp"
@@ -149,4 +151,26 @@ TEST_CASE("a scene without gravity: the sound speed only where WCSPH needs it", 
   CHECK(to_yaml(load_scene_text(to_yaml(s), "resolved.yaml")) == to_yaml(s));
   CHECK_THAT(error_of(replace(isph, "model: isph", "model: wcsph")),
              Contains("fluid.wcsph.sound_speed: no gravity to set a default from"));
+}
+
+// Inputs the scene loader's fuzzer found (tools/fuzz.sh, docs/reliability.md), each once an error
+// without the file and line (or a crash): every one is refused with file:line:column.
+TEST_CASE("the fuzzer's findings are refused with file, line and column", "[scene]") {
+  namespace fs = std::filesystem;
+  std::size_t found = 0;
+  for (const auto& entry : fs::directory_iterator(FLOTSAM_SOURCE_DIR "/tests/data/fuzz")) {
+    const std::string path = entry.path().string();
+    INFO(path);
+    ++found;
+    try {
+      load_scene(path);
+      FAIL("accepted");
+    } catch (const SceneError& e) {
+      const std::string what = e.what();
+      INFO(what);
+      CHECK(what.rfind(path + ":", 0) == 0);
+      CHECK(std::isdigit(static_cast<unsigned char>(what[path.size() + 1])));
+    }
+  }
+  CHECK(found >= 1);
 }
