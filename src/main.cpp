@@ -84,7 +84,9 @@ double least_frames(const Scene& s) {
   return std::floor(std::min(s.time.end / s.output.every, s.time.end / s.time.max_dt)) + 1;
 }
 
-// What a run writes at the least: its frames and a statistics, body and probe row for each step.
+// What a run writes at the least: its frames and a statistics, body and probe row for each step
+// (statistics: the six doubles every model writes; a body: time and its 22 columns; a probe: time and
+// a scalar).
 template <int Dim>
 double least_output_bytes(const Simulation<Dim>& sim) {
   const Scene& s = sim.scene();
@@ -95,7 +97,7 @@ double least_output_bytes(const Simulation<Dim>& sim) {
   const double frames = least_frames(s);
   const double steps = std::floor(s.time.end / s.time.max_dt);
   const double bodies = sim.bodies() ? static_cast<double>(s.bodies.size()) : 0.0;
-  const double per_step = 8.0 * (8 + 3) + bodies * 8.0 * 26 + 8.0 * 4 * static_cast<double>(s.probes.size());
+  const double per_step = 8.0 * 6 + bodies * 8.0 * 23 + 8.0 * 2 * static_cast<double>(s.probes.size());
   return frames * per_particle * static_cast<double>(sim.particles().size()) + steps * per_step;
 }
 

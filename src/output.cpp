@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <functional>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -117,16 +116,14 @@ H5::DataSet growing_table(H5::Group& g, const char* name, hsize_t columns, hsize
   return g.createDataSet(name, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims, maxdims), prop);
 }
 
-template <class T = double>
-void append_rows(H5::DataSet& ds, const std::vector<T>& v, hsize_t start, hsize_t columns,
-                 const H5::PredType& type = H5::PredType::NATIVE_DOUBLE) {
+void append_rows(H5::DataSet& ds, const std::vector<double>& v, hsize_t start, hsize_t columns) {
   const hsize_t rows = v.size() / columns;
   hsize_t total[2] = {start + rows, columns}, offset[2] = {start, 0}, count[2] = {rows, columns};
   ds.extend(total);
   H5::DataSpace file_space = ds.getSpace();
   file_space.selectHyperslab(H5S_SELECT_SET, count, offset);
   H5::DataSpace mem(2, count);
-  ds.write(v.data(), type, mem, file_space);
+  ds.write(v.data(), H5::PredType::NATIVE_DOUBLE, mem, file_space);
 }
 const char* body_columns[] = {"position", "orientation", "velocity", "angular_velocity", "force", "torque",
                               "contact_force"};
@@ -270,7 +267,6 @@ void Output::declare_obstacles(const std::vector<std::pair<std::string, std::str
     string_attribute(g, "shape", name_shape[k].second);
     scalar_attribute(g, "body_index", H5::PredType::NATIVE_INT, first_index + static_cast<int>(k));
   }
-  obstacles_ = name_shape.size();
 }
 
 void Output::record_bodies(double time, const std::vector<BodyRow>& rows) {
@@ -426,11 +422,8 @@ void Output::write_validation_now(const std::vector<ValidationResult>& results, 
     if (it == impl_->validation.end())
       throw std::logic_error(fmt::format("validation entry '{}' was not declared before the run", r.name));
     const std::vector<double>* series[] = {&r.time, &r.value, &r.reference_time, &r.reference_value, &r.run_value};
-    for (int k = 0; k < 5; ++k) {
-      hsize_t rows = 0;
-      it->series[k].getSpace().getSimpleExtentDims(&rows);
-      if (rows == 0 && !series[k]->empty()) append(it->series[k], *series[k], 0, H5::PredType::NATIVE_DOUBLE);
-    }
+    for (int k = 0; k < 5; ++k)
+      if (!series[k]->empty()) append(it->series[k], *series[k], 0, H5::PredType::NATIVE_DOUBLE);
     const int passed = r.passed, points = static_cast<int>(r.points), step_count = static_cast<int>(steps);
     it->rms.write(&r.rms, H5::PredType::NATIVE_DOUBLE);
     it->max.write(&r.max, H5::PredType::NATIVE_DOUBLE);
@@ -450,7 +443,8 @@ void Output::write_validation_now(const std::vector<ValidationResult>& results, 
 void Output::flush_now() {
   // Each group's `time` is its commit record: appended after the other datasets are on disk, so that a
   // reader of a killed run's file finds at least as many rows in every dataset as `time` has.
-  std::vector<std::function<void()>> commits;
+  std::vector<double> stat_time, probe_time, body_time;
+  const hsize_t stat_start = impl_->stat_rows, probe_start = impl_->probe_rows, body_start = impl_->body_rows;
   if (!pending_.empty()) {
     const hsize_t start = impl_->stat_rows, rows = pending_.size();
     for (int k = 0; k < stat_count; ++k) {
@@ -467,7 +461,7 @@ void Output::flush_now() {
                                 s.water_volume};
           v[r] = all[k];
         }
-        if (k == 0) commits.push_back([this, v, start] { append(impl_->stats[0], v, start, H5::PredType::NATIVE_DOUBLE); });
+        if (k == 0) stat_time = std::move(v);
         else append(impl_->stats[k], v, start, H5::PredType::NATIVE_DOUBLE);
       }
     }
@@ -493,18 +487,17 @@ void Output::flush_now() {
       v.resize(rows * w);
       for (std::size_t r = 0; r < rows; ++r)
         for (std::size_t k = 0; k < w; ++k) v[r * w + k] = pending_probes_[r * stride + column + k];
-      commits.push_back([this, t, q, start = impl_->probe_rows] { append(impl_->probe_time[q], t, start, H5::PredType::NATIVE_DOUBLE); });
       if (w == 1) append(impl_->probe_value[q], v, impl_->probe_rows, H5::PredType::NATIVE_DOUBLE);
       else append_rows(impl_->probe_value[q], v, impl_->probe_rows, w);
     }
     impl_->probe_rows += rows;
+    probe_time = std::move(t);
     pending_probes_.clear();
   }
   if (bodies_ > 0 && !pending_body_time_.empty()) {
     const std::size_t steps = pending_body_time_.size();
     for (std::size_t b = 0; b < bodies_; ++b) {
       auto& sets = impl_->body_sets[b];
-      commits.push_back([&sets, t = pending_body_time_, start = impl_->body_rows] { append(sets[0], t, start, H5::PredType::NATIVE_DOUBLE); });
       for (int k = 0; k < 7; ++k) {
         const hsize_t cols = k == 1 ? 4 : 3;
         std::vector<double> v;
@@ -524,12 +517,17 @@ void Output::flush_now() {
       }
     }
     impl_->body_rows += steps;
+    body_time.swap(pending_body_time_);
     pending_body_time_.clear();
     pending_bodies_.clear();
   }
   impl_->file.flush(H5F_SCOPE_GLOBAL);
-  if (commits.empty()) return;
-  for (auto& c : commits) c();
+  if (stat_time.empty() && probe_time.empty() && body_time.empty()) return;
+  if (!stat_time.empty()) append(impl_->stats[0], stat_time, stat_start, H5::PredType::NATIVE_DOUBLE);
+  if (!probe_time.empty())
+    for (auto& ds : impl_->probe_time) append(ds, probe_time, probe_start, H5::PredType::NATIVE_DOUBLE);
+  if (!body_time.empty())
+    for (auto& sets : impl_->body_sets) append(sets[0], body_time, body_start, H5::PredType::NATIVE_DOUBLE);
   impl_->file.flush(H5F_SCOPE_GLOBAL);
 }
 

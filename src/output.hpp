@@ -5,7 +5,7 @@
 // HDF5 orders its writes so that the file on disk is whole at every moment. A run killed at any point
 // leaves a file that opens with SWMR reading (h5py: swmr=True), holding every frame flushed before it;
 // `flotsam unlock` clears the writer's mark so that any reader opens it. (Frames as groups of their
-// own, the first layout, lost every frame in 2 of 300 kills during a write.)
+// own, the first layout, left 2 of 300 files unreadable when killed during writes: docs/reliability.md.)
 #pragma once
 #include <array>
 #include <memory>
@@ -111,7 +111,7 @@ class Output {
   std::size_t probe_columns_ = 0;
   std::vector<double> pending_body_time_;
   std::vector<BodyRow> pending_bodies_;  // rows of all bodies, step by step
-  std::size_t bodies_ = 0, obstacles_ = 0;
+  std::size_t bodies_ = 0;
   bool pressure_solve_ = true;
   bool coupling_ = false;  // the ppe_* statistics exist only for a model that solves for pressure
   std::vector<std::uint32_t> by_id_;  // scratch: row of each id

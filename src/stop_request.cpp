@@ -19,6 +19,4 @@ void install_stop_handlers() {
 
 int stop_signal() { return requested; }
 
-void request_stop(int signal) { requested = signal; }
-
 }  // namespace flotsam

@@ -9,6 +9,5 @@ namespace flotsam {
 // Installs the handlers; stop_signal() is 0 until one arrives, then its number.
 void install_stop_handlers();
 int stop_signal();
-void request_stop(int signal);  // as a signal would (tests)
 
 }  // namespace flotsam

@@ -143,14 +143,17 @@ void Validation<Dim>::sample(double time, const Particles<Dim>& p, const RigidBo
 }
 
 template <int Dim>
+ValidationResult Validation<Dim>::declaration(const Entry& e) const {
+  ValidationResult r;
+  r.name = e.spec->name, r.what = e.what, r.unit = e.unit, r.tolerance = e.spec->tolerance;
+  r.relative = e.spec->relative, r.measure = e.spec->measure;
+  return r;
+}
+
+template <int Dim>
 std::vector<ValidationResult> Validation<Dim>::declared() const {
   std::vector<ValidationResult> out;
-  for (const auto& e : entries_) {
-    ValidationResult r;
-    r.name = e.spec->name, r.what = e.what, r.unit = e.unit, r.tolerance = e.spec->tolerance;
-    r.relative = e.spec->relative, r.measure = e.spec->measure;
-    out.push_back(std::move(r));
-  }
+  for (const auto& e : entries_) out.push_back(declaration(e));
   return out;
 }
 
@@ -159,8 +162,7 @@ std::vector<ValidationResult> Validation<Dim>::results() const {
   std::vector<ValidationResult> out;
   for (const auto& e : entries_) {
     const ValidationSpec& v = *e.spec;
-    ValidationResult r;
-    r.name = v.name, r.what = e.what, r.unit = e.unit, r.tolerance = v.tolerance, r.relative = v.relative, r.measure = v.measure;
+    ValidationResult r = declaration(e);
     r.time = e.time, r.value = e.value;
     const double last = e.time.empty() ? -1 : e.time.back();
     if (!v.table.empty()) {

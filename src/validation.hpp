@@ -54,6 +54,7 @@ class Validation {
     std::vector<double> time, value;
     double last_angle = 0;  // body angle: unwrapped across a half turn
   };
+  ValidationResult declaration(const Entry& e) const;  // name, quantity, unit, measure, relative, tolerance
   double quantity(Entry& e, const Particles<Dim>& p, const RigidBodies<Dim>* bodies,
                   const std::vector<double>& probe_values) const;
   std::vector<Entry> entries_;
