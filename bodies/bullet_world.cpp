@@ -1,5 +1,9 @@
 #include "bullet_world.hpp"
 
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
 #include <BulletCollision/Gimpact/btGImpactCollisionAlgorithm.h>
 #include <btBulletDynamicsCommon.h>
 
@@ -8,6 +12,64 @@ namespace flotsam {
 namespace {
 btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
 Vec3 eig(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+// A manifold's place in the solve: its two objects (their user indices), then the shapes' parts of
+// its first point (a compound's children each have a manifold of their own).
+std::array<int, 6> manifold_key(const btPersistentManifold& m) {
+  const int a = m.getBody0()->getUserIndex(), b = m.getBody1()->getUserIndex();
+  if (m.getNumContacts() == 0) return {a, b, -2, -2, -2, -2};
+  const btManifoldPoint& p = m.getContactPoint(0);
+  return {a, b, p.m_index0, p.m_index1, p.m_partId0, p.m_partId1};
+}
+
+// Bullet's world with one change: the contacts are solved in an order of their own (by the objects'
+// indices), in one solve over all bodies, rather than in the order the broadphase found the pairs,
+// island by island. That order depends on the broadphase's history, which a resumed run does not
+// share with the uninterrupted one; this one depends on the bodies' state alone, so that a run
+// resumed from a checkpoint takes the same path (docs/reliability.md).
+class OrderedDynamicsWorld final : public btDiscreteDynamicsWorld {
+ public:
+  using btDiscreteDynamicsWorld::btDiscreteDynamicsWorld;
+
+ protected:
+  void solveConstraints(btContactSolverInfo& info) override {
+    btDispatcher* dispatcher = getDispatcher();
+    const int n = dispatcher->getNumManifolds();
+    btPersistentManifold** manifolds = n > 0 ? dispatcher->getInternalManifoldPointer() : nullptr;
+    if (n > 0) {
+      std::stable_sort(manifolds, manifolds + n, [](const btPersistentManifold* x, const btPersistentManifold* y) {
+        return manifold_key(*x) < manifold_key(*y);
+      });
+      for (int k = 0; k < n; ++k) manifolds[k]->m_index1a = k;  // the dispatcher releases by this index
+    }
+    btCollisionObjectArray& objects = getCollisionObjectArray();
+    m_constraintSolver->prepareSolve(objects.size(), n);
+    m_constraintSolver->solveGroup(objects.size() > 0 ? &objects[0] : nullptr, objects.size(), manifolds, n,
+                                   m_constraints.size() > 0 ? &m_constraints[0] : nullptr, m_constraints.size(), info,
+                                   m_debugDrawer, dispatcher);
+    m_constraintSolver->allSolved(info, m_debugDrawer);
+  }
+};
+
+// An object's state in a checkpoint: three transforms (world, interpolation, motion state), four
+// velocities and the hit fraction
+constexpr std::size_t object_values = 3 * 12 + 4 * 3 + 1;
+void put_transform(std::vector<double>& out, const btTransform& t) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) out.push_back(t.getBasis()[r][c]);
+  for (int k = 0; k < 3; ++k) out.push_back(t.getOrigin()[k]);
+}
+btTransform get_transform(const double*& v) {
+  btMatrix3x3 m(v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8]);
+  btTransform t(m, btVector3(v[9], v[10], v[11]));
+  v += 12;
+  return t;
+}
+btVector3 get_vector(const double*& v) {
+  btVector3 x(v[0], v[1], v[2]);
+  v += 3;
+  return x;
+}
 }  // namespace
 
 BulletWorld::BulletWorld(const Vec3& gravity, bool planar, double slop)
@@ -15,7 +77,7 @@ BulletWorld::BulletWorld(const Vec3& gravity, bool planar, double slop)
       dispatcher_(std::make_unique<btCollisionDispatcher>(config_.get())),
       broadphase_(std::make_unique<btDbvtBroadphase>()),
       solver_(std::make_unique<btSequentialImpulseConstraintSolver>()),
-      world_(std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get())),
+      world_(std::make_unique<OrderedDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(), config_.get())),
       planar_(planar) {
   world_->setGravity(bt(gravity));
   // Overlaps past `slop` are undone by the split impulse, which moves the bodies apart without giving
@@ -167,6 +229,116 @@ void BulletWorld::apply(int body, const Vec3& force, const Vec3& torque) {
 
 void BulletWorld::step(double dt) {
   world_->stepSimulation(dt, 0);  // one step of exactly dt: the body shares the fluid's clock
+}
+
+void BulletWorld::save(StateArchive& a) const {
+  const btCollisionObjectArray& objects = world_->getCollisionObjectArray();
+  std::vector<double> v;
+  v.reserve(objects.size() * object_values);
+  for (int k = 0; k < objects.size(); ++k) {
+    const btRigidBody& b = *btRigidBody::upcast(objects[k]);
+    btTransform motion = b.getWorldTransform();
+    if (b.getMotionState()) b.getMotionState()->getWorldTransform(motion);
+    put_transform(v, b.getWorldTransform());
+    put_transform(v, b.getInterpolationWorldTransform());
+    put_transform(v, motion);
+    for (const btVector3& x : {b.getLinearVelocity(), b.getAngularVelocity(), b.getInterpolationLinearVelocity(),
+                               b.getInterpolationAngularVelocity()})
+      for (int c = 0; c < 3; ++c) v.push_back(x[c]);
+    v.push_back(b.getHitFraction());
+  }
+  a.put("bullet/objects", std::move(v));
+  // the manifolds that hold points: their objects and how many points, then the points' records
+  std::vector<std::int64_t> manifolds;
+  std::vector<btManifoldPoint> points;
+  for (int m = 0; m < dispatcher_->getNumManifolds(); ++m) {
+    const btPersistentManifold& pm = *dispatcher_->getManifoldByIndexInternal(m);
+    if (pm.getNumContacts() == 0) continue;
+    manifolds.insert(manifolds.end(), {pm.getBody0()->getUserIndex(), pm.getBody1()->getUserIndex(), pm.getNumContacts()});
+    for (int c = 0; c < pm.getNumContacts(); ++c) {
+      points.push_back(pm.getContactPoint(c));
+      points.back().m_userPersistentData = nullptr;
+    }
+  }
+  a.put_integers("bullet/manifolds", std::move(manifolds));
+  a.put_bytes("bullet/contact_points", points.data(), points.size() * sizeof(btManifoldPoint));
+}
+
+void BulletWorld::restore(const StateArchive& a) {
+  btCollisionObjectArray& objects = world_->getCollisionObjectArray();
+  const auto& v = a.reals("bullet/objects");
+  if (v.size() != static_cast<std::size_t>(objects.size()) * object_values)
+    throw std::runtime_error("checkpoint: it holds " + std::to_string(v.size() / object_values) +
+                             " Bullet objects, this scene's world has " + std::to_string(objects.size()));
+  const double* x = v.data();
+  for (int k = 0; k < objects.size(); ++k) {
+    btRigidBody& b = *btRigidBody::upcast(objects[k]);
+    b.setWorldTransform(get_transform(x));
+    b.setInterpolationWorldTransform(get_transform(x));
+    const btTransform motion = get_transform(x);
+    if (b.getMotionState()) b.getMotionState()->setWorldTransform(motion);
+    b.setLinearVelocity(get_vector(x));
+    b.setAngularVelocity(get_vector(x));
+    b.setInterpolationLinearVelocity(get_vector(x));
+    b.setInterpolationAngularVelocity(get_vector(x));
+    b.setHitFraction(*x++);
+  }
+  const auto& saved = a.integers("bullet/manifolds");
+  std::size_t count = 0;
+  for (std::size_t k = 2; k < saved.size(); k += 3) count += static_cast<std::size_t>(saved[k]);
+  std::vector<btManifoldPoint> points(count);
+  a.get_bytes("bullet/contact_points", points.data(), count * sizeof(btManifoldPoint));
+  // The manifolds, made by a collision pass at the restored poses; a pair the broadphase no longer
+  // lists (its boxes parted in the last step) put back into its cache, as the uninterrupted run still
+  // holds it.
+  const auto object_of = [&](std::int64_t index) -> btCollisionObject* {  // bodies k, statics -1 - k
+    return index >= 0 ? bodies_.at(static_cast<std::size_t>(index)).get()
+                      : statics_.at(static_cast<std::size_t>(-1 - index)).get();
+  };
+  const std::size_t n_saved = saved.size() / 3;
+  std::vector<const btPersistentManifold*> match(n_saved, nullptr);
+  std::vector<std::size_t> first(n_saved);
+  for (std::size_t m = 0, at = 0; m < n_saved; at += static_cast<std::size_t>(saved[3 * m + 2]), ++m) first[m] = at;
+  const auto find_matches = [&] {
+    std::vector<char> taken(static_cast<std::size_t>(dispatcher_->getNumManifolds()), 0);
+    std::fill(match.begin(), match.end(), nullptr);
+    for (int exact = 1; exact >= 0; --exact)  // the same parts first, then any manifold of the two
+      for (std::size_t m = 0; m < n_saved; ++m) {
+        if (match[m]) continue;
+        const btManifoldPoint& p = points[first[m]];
+        for (int k = 0; k < dispatcher_->getNumManifolds(); ++k) {
+          const btPersistentManifold* pm = dispatcher_->getManifoldByIndexInternal(k);
+          const auto key = manifold_key(*pm);
+          if (taken[k] || key[0] != saved[3 * m] || key[1] != saved[3 * m + 1]) continue;
+          if (exact && (key[2] != p.m_index0 || key[3] != p.m_index1 || key[4] != p.m_partId0 || key[5] != p.m_partId1)) continue;
+          match[m] = pm, taken[k] = 1;
+          break;
+        }
+      }
+  };
+  world_->performDiscreteCollisionDetection();
+  find_matches();
+  bool added = false;
+  for (std::size_t m = 0; m < n_saved; ++m)
+    if (!match[m]) {
+      btBroadphaseProxy* p0 = object_of(saved[3 * m])->getBroadphaseHandle();
+      btBroadphaseProxy* p1 = object_of(saved[3 * m + 1])->getBroadphaseHandle();
+      if (!broadphase_->getOverlappingPairCache()->findPair(p0, p1)) {
+        broadphase_->getOverlappingPairCache()->addOverlappingPair(p0, p1);
+        added = true;
+      }
+    }
+  if (added) {
+    world_->performDiscreteCollisionDetection();
+    find_matches();
+  }
+  // Every manifold as it was: the saved points, and none where the saved run had none.
+  for (int k = 0; k < dispatcher_->getNumManifolds(); ++k) dispatcher_->getManifoldByIndexInternal(k)->clearManifold();
+  for (std::size_t m = 0; m < n_saved; ++m) {
+    if (!match[m]) continue;  // a pair Bullet no longer collides (a compound's child that parted)
+    auto* pm = const_cast<btPersistentManifold*>(match[m]);
+    for (std::int64_t c = 0; c < saved[3 * m + 2]; ++c) pm->addManifoldPoint(points[first[m] + static_cast<std::size_t>(c)]);
+  }
 }
 
 RigidState BulletWorld::state(int body) const {

@@ -8,6 +8,8 @@
 
 #include <Eigen/Geometry>
 
+#include "state_archive.hpp"
+
 class btDefaultCollisionConfiguration;
 class btCollisionDispatcher;
 class btBroadphaseInterface;
@@ -62,6 +64,13 @@ class BulletWorld {
   static Vec3 local_inertia(const btCollisionShape& shape, double mass);
 
   void apply(int body, const Vec3& force, const Vec3& torque);  // cleared by the next step
+  // A checkpoint, between two steps: every object's pose (the whole rotation matrix, not a quaternion),
+  // velocities and interpolation state, and the contact manifolds' points, whose impulses warm-start
+  // the next solve. restore() into a world built alike (the same bodies and walls, added in the same
+  // order): the manifolds are made by a collision pass at the restored poses, then given the saved
+  // points.
+  void save(StateArchive& a) const;
+  void restore(const StateArchive& a);
   void step(double dt);
   RigidState state(int body) const;
 

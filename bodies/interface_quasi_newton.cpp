@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 namespace flotsam {
 
@@ -9,6 +10,44 @@ void InterfaceQuasiNewton::start_step() {
   ++step_;
   iteration_ = 0;
   while (!order_.empty() && pool_[order_.back()].step < step_ - reuse_) drop_oldest();
+}
+
+void InterfaceQuasiNewton::save(StateArchive& a, const std::string& name) const {
+  std::vector<double> dr, dx;
+  std::vector<long> steps;
+  for (std::size_t slot : order_) {
+    const Pair& pair = pool_[slot];
+    dr.insert(dr.end(), pair.dr.data(), pair.dr.data() + pair.dr.size());
+    dx.insert(dx.end(), pair.dx_tilde.data(), pair.dx_tilde.data() + pair.dx_tilde.size());
+    steps.push_back(pair.step);
+  }
+  a.put(name + "/pairs_dr", std::move(dr)), a.put(name + "/pairs_dx_tilde", std::move(dx));
+  a.put_integers(name + "/pairs_step", steps);
+  a.put_integers(name + "/counters", std::vector<long>{step_, iteration_});
+  a.put(name + "/omega", omega_);
+  a.put(name + "/r", r_), a.put(name + "/last_r", last_r_), a.put(name + "/last_x_tilde", last_x_tilde_);
+}
+
+void InterfaceQuasiNewton::restore(const StateArchive& a, const std::string& name) {
+  std::vector<long> steps, counters;
+  a.get_integers(name + "/pairs_step", steps);
+  a.get_integers(name + "/counters", counters);
+  const auto& dr = a.reals(name + "/pairs_dr");
+  const auto& dx = a.reals(name + "/pairs_dx_tilde");
+  const std::size_t n = steps.empty() ? 0 : dr.size() / steps.size();
+  if (dr.size() != n * steps.size() || dx.size() != dr.size())
+    throw std::runtime_error("checkpoint: the quasi-Newton pairs '" + name + "' are not of one length");
+  pool_.assign(steps.size(), Pair{});
+  order_.clear(), free_.clear();
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    pool_[k].dr = Eigen::Map<const Eigen::VectorXd>(dr.data() + k * n, static_cast<Eigen::Index>(n));
+    pool_[k].dx_tilde = Eigen::Map<const Eigen::VectorXd>(dx.data() + k * n, static_cast<Eigen::Index>(n));
+    pool_[k].step = steps[k];
+    order_.push_back(k);
+  }
+  step_ = counters.at(0), iteration_ = static_cast<int>(counters.at(1));
+  omega_ = a.real(name + "/omega");
+  a.get(name + "/r", r_), a.get(name + "/last_r", last_r_), a.get(name + "/last_x_tilde", last_x_tilde_);
 }
 
 void InterfaceQuasiNewton::drop_oldest() {

@@ -12,7 +12,10 @@
 // by relaxation.
 #pragma once
 #include <Eigen/Dense>
+#include <string>
 #include <vector>
+
+#include "state_archive.hpp"
 
 namespace flotsam {
 
@@ -22,6 +25,9 @@ class InterfaceQuasiNewton {
   explicit InterfaceQuasiNewton(int reuse = 8) : reuse_(reuse) {}
 
   void start_step();
+  // A checkpoint: the kept pairs (newest first), the relaxation and the counters
+  void save(StateArchive& a, const std::string& name) const;
+  void restore(const StateArchive& a, const std::string& name);
   // The next trial (into out, not x) from the current trial x and the map's output x_tilde = A(x);
   // weight: per unknown, the weight of the norm in which the update's length is judged (the body's mass).
   void next(const Eigen::VectorXd& x, const Eigen::VectorXd& x_tilde, const Eigen::VectorXd& weight,

@@ -566,6 +566,84 @@ bool RigidBodies<Dim>::any_passive() const {
   return std::any_of(bodies_.begin(), bodies_.end(), [](const auto& b) { return b.passive; });
 }
 
+namespace {
+void put_state(std::vector<double>& v, const RigidState& s) {
+  v.insert(v.end(), s.position.data(), s.position.data() + 3);
+  v.insert(v.end(), s.velocity.data(), s.velocity.data() + 3);
+  v.insert(v.end(), s.angular_velocity.data(), s.angular_velocity.data() + 3);
+  v.insert(v.end(), s.orientation.coeffs().data(), s.orientation.coeffs().data() + 4);
+}
+RigidState get_state(const double*& x) {
+  RigidState s;
+  std::copy(x, x + 3, s.position.data()), std::copy(x + 3, x + 6, s.velocity.data());
+  std::copy(x + 6, x + 9, s.angular_velocity.data()), std::copy(x + 9, x + 13, s.orientation.coeffs().data());
+  x += 13;
+  return s;
+}
+}  // namespace
+
+template <int Dim>
+void RigidBodies<Dim>::save(StateArchive& a) const {
+  std::vector<double> v, contacts;
+  std::vector<std::int64_t> flags;
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    const auto& body = bodies_[b];
+    put_state(v, body.state);
+    put_state(v, previous_[b]);
+    for (const Vec3* x : {&body.force, &body.torque, &body.impact_force, &body.impact_torque, &body.contact_force,
+                          &body.contact_torque, &body.joint_torque, &body.acceleration, &body.angular_acceleration})
+      v.insert(v.end(), x->data(), x->data() + 3);
+    flags.push_back(body.held), flags.push_back(static_cast<std::int64_t>(body.contact_by_body.size()));
+    for (const Vec3& c : body.contact_by_body) contacts.insert(contacts.end(), c.data(), c.data() + 3);
+  }
+  a.put("bodies/state", std::move(v)), a.put("bodies/contact_by_body", std::move(contacts));
+  a.put_integers("bodies/held_and_contacts", std::move(flags));
+  a.put("bodies/trial", trial_), a.put("bodies/residual", residual_), a.put("bodies/best_trial", best_trial_);
+  a.put("bodies/x_tilde", x_tilde_), a.put("bodies/next_trial", next_trial_);
+  a.put("bodies/scalars", std::vector<double>{contact_work_, best_residual_});
+  a.put_integers("bodies/counters", std::vector<std::int64_t>{iteration_, static_cast<std::int64_t>(worst_)});
+  quasi_newton_.save(a, "bodies/quasi_newton");
+  if (world_) world_->save(a);
+}
+
+template <int Dim>
+void RigidBodies<Dim>::restore(const StateArchive& a) {
+  const auto& v = a.reals("bodies/state");
+  const auto& contacts = a.reals("bodies/contact_by_body");
+  const auto& flags = a.integers("bodies/held_and_contacts");
+  constexpr std::size_t per_body = 2 * 13 + 9 * 3;
+  if (v.size() != per_body * bodies_.size() || flags.size() != 2 * bodies_.size())
+    throw std::runtime_error("checkpoint: it holds " + std::to_string(v.size() / per_body) + " bodies, the scene has " +
+                             std::to_string(bodies_.size()));
+  const double* x = v.data();
+  const double* c = contacts.data();
+  for (std::size_t b = 0; b < bodies_.size(); ++b) {
+    auto& body = bodies_[b];
+    body.state = get_state(x);
+    previous_[b] = get_state(x);
+    for (Vec3* y : {&body.force, &body.torque, &body.impact_force, &body.impact_torque, &body.contact_force,
+                    &body.contact_torque, &body.joint_torque, &body.acceleration, &body.angular_acceleration}) {
+      std::copy(x, x + 3, y->data());
+      x += 3;
+    }
+    body.held = flags[2 * b] != 0;
+    body.contact_by_body.resize(static_cast<std::size_t>(flags[2 * b + 1]));
+    for (Vec3& y : body.contact_by_body) {
+      if (c + 3 > contacts.data() + contacts.size()) throw std::runtime_error("checkpoint: the bodies' contacts are cut short");
+      std::copy(c, c + 3, y.data());
+      c += 3;
+    }
+  }
+  a.get("bodies/trial", trial_), a.get("bodies/residual", residual_), a.get("bodies/best_trial", best_trial_);
+  a.get("bodies/x_tilde", x_tilde_), a.get("bodies/next_trial", next_trial_);
+  const auto& scalars = a.reals("bodies/scalars");
+  contact_work_ = scalars.at(0), best_residual_ = scalars.at(1);
+  const auto& counters = a.integers("bodies/counters");
+  iteration_ = static_cast<int>(counters.at(0)), worst_ = static_cast<std::size_t>(counters.at(1));
+  quasi_newton_.restore(a, "bodies/quasi_newton");
+  if (world_) world_->restore(a);
+}
+
 template <int Dim>
 bool RigidBodies<Dim>::any_strong() const {
   return std::any_of(bodies_.begin(), bodies_.end(), [](const auto& b) { return b.strong; });

@@ -107,6 +107,12 @@ class RigidBodies {
   // body's momentum and angular momentum less gravity.
   void move_passive_solids(Particles<Dim>& p, double dt);
 
+  // A checkpoint: each body's state and last wrench, accelerations and contacts, the coupling's
+  // iterates and quasi-Newton pairs, and the Bullet world (BulletWorld::save). restore() into bodies
+  // built from the same scene, after the particles.
+  void save(StateArchive& a) const;
+  void restore(const StateArchive& a);
+
   bool has_bullet() const { return world_ != nullptr; }  // some body is coupled through Bullet
   // A moving tank's pose at the end of the coming Bullet step: x = c + d + R (X - c); teleport: put there
   // at once (the start), not moved there over the step.

@@ -35,6 +35,20 @@ void Isph<Dim>::neighbour_search() {
 }
 
 template <int Dim>
+void Isph<Dim>::save(StateArchive& a) const {
+  neighbours_.save(a, "isph/neighbours_built_at");
+  a.put_integers("isph/solves", std::vector<std::size_t>{solves_, coarse_fallbacks_});
+}
+
+template <int Dim>
+void Isph<Dim>::restore(const StateArchive& a) {
+  neighbours_.restore(p_, a, "isph/neighbours_built_at");
+  std::vector<std::size_t> n;
+  a.get_integers("isph/solves", n);
+  solves_ = n.at(0), coarse_fallbacks_ = n.at(1);
+}
+
+template <int Dim>
 void Isph<Dim>::particle_shifting(double last_dt) {
   shifting_.apply(p_, neighbours_, kernel_, last_dt, dx_);
 }

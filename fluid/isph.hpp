@@ -48,6 +48,10 @@ class Isph {
        double skin);
 
   void neighbour_search();
+  // A checkpoint: what the model carries between steps beside the particles (the neighbour list, the
+  // solve counters); restore() after the particles'.
+  void save(StateArchive& a) const;
+  void restore(const StateArchive& a);
   void particle_shifting(double last_dt);  // regularise the distribution moved in the last step
   void density_and_free_surface();
   void eddy_viscosity();  // Smagorinsky's nu_t from the velocity gradient (with smagorinsky > 0)

@@ -33,6 +33,24 @@ void NeighbourList<Dim>::rebuild(Particles<Dim>& p) {
 }
 
 template <int Dim>
+void NeighbourList<Dim>::restore(Particles<Dim>& p, const StateArchive& a, const std::string& name) {
+  std::vector<V> built;
+  a.get(name, built);
+  if (built.size() != p.size()) {  // water left the run since the last build: the next update builds it
+    position_at_build_.clear();
+    return;
+  }
+  p.position.swap(built);
+  sort_by_cell(p);
+  search(p);
+  p.position.swap(built);
+  position_at_build_ = std::move(built);
+  // the sort kept the order: the positions the particles have now belong to the same ones
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (order_[i] != i) throw std::runtime_error("checkpoint: the particles are not in their neighbour list's order");
+}
+
+template <int Dim>
 void NeighbourList<Dim>::sort_by_cell(Particles<Dim>& p) {
   const std::size_t n = p.size();
   const double cell = cell_size();

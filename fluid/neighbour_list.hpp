@@ -21,6 +21,10 @@ class NeighbourList {
 
   // Rebuilds (and re-sorts `p`) if the motion since the last build requires it; true if it did.
   bool update(Particles<Dim>& p);
+  // A checkpoint: the positions at the last build. restore() builds the list again from them, as it
+  // was: the particles are still in that build's order, which the sort by cell then keeps.
+  void save(StateArchive& a, const std::string& name) const { a.put(name, position_at_build_); }
+  void restore(Particles<Dim>& p, const StateArchive& a, const std::string& name);
   void rebuild(Particles<Dim>& p);
 
   // Candidates within support + skin of particle i (i itself excluded); callers test the distance.

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "state_archive.hpp"
 #include "vec.hpp"
 
 namespace flotsam {
@@ -54,6 +55,33 @@ struct Particles {
     body.push_back(-1);
     local.push_back(V::Zero());
     local_normal.push_back(V::Zero());
+  }
+
+  // Every field, in the particles' present order (the neighbour list's cells depend on it).
+  void save(StateArchive& a) const {
+    a.put("particles/position", position), a.put("particles/velocity", velocity);
+    a.put("particles/acceleration", acceleration), a.put("particles/normal", normal);
+    a.put("particles/pressure", pressure), a.put("particles/density", density);
+    a.put("particles/material_density", material_density);
+    a.put_integers("particles/free_surface", free_surface), a.put_integers("particles/kind", kind);
+    a.put_integers("particles/id", id), a.put_integers("particles/body", body);
+    a.put("particles/local", local), a.put("particles/local_normal", local_normal);
+    a.put("particles/mass", mass), a.put("particles/volume", volume);
+  }
+  void restore(const StateArchive& a) {
+    a.get("particles/position", position), a.get("particles/velocity", velocity);
+    a.get("particles/acceleration", acceleration), a.get("particles/normal", normal);
+    pressure = a.reals("particles/pressure"), density = a.reals("particles/density");
+    material_density = a.reals("particles/material_density");
+    a.get_integers("particles/free_surface", free_surface), a.get_integers("particles/kind", kind);
+    a.get_integers("particles/id", id), a.get_integers("particles/body", body);
+    a.get("particles/local", local), a.get("particles/local_normal", local_normal);
+    mass = a.real("particles/mass"), volume = a.real("particles/volume");
+    const std::size_t n = position.size();
+    for (std::size_t m : {velocity.size(), acceleration.size(), normal.size(), pressure.size(), density.size(),
+                          material_density.size(), free_surface.size(), kind.size(), id.size(), body.size(),
+                          local.size(), local_normal.size()})
+      if (m != n) throw std::runtime_error("checkpoint: the particles' fields are of different lengths");
   }
 
   std::size_t count(ParticleKind k) const {

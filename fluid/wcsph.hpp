@@ -39,6 +39,15 @@ class Wcsph {
   Wcsph(Particles<Dim>& particles, const Kernel<Dim>& kernel, const WcsphParameters<Dim>& par, double skin);
 
   void neighbour_search();
+  // A checkpoint: the neighbour list and the last rates' largest acceleration (the next step's limit)
+  void save(StateArchive& a) const {
+    neighbours_.save(a, "wcsph/neighbours_built_at");
+    a.put("wcsph/max_acceleration", max_acceleration_);
+  }
+  void restore(const StateArchive& a) {
+    neighbours_.restore(p_, a, "wcsph/neighbours_built_at");
+    max_acceleration_ = a.real("wcsph/max_acceleration");
+  }
   double stable_time_step() const;
   void half_step(double dt);
   void full_step(double dt);

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "checkpoint.hpp"
 #include "scene.hpp"
 #include "simulation.hpp"
 #include "stop_request.hpp"
@@ -86,7 +87,7 @@ double least_frames(const Scene& s) {
 
 // What a run writes at the least: its frames and a statistics, body and probe row for each step
 // (statistics: the six doubles every model writes; a body: time and its 22 columns; a probe: time and
-// a scalar).
+// a scalar), and its checkpoint.
 template <int Dim>
 double least_output_bytes(const Simulation<Dim>& sim) {
   const Scene& s = sim.scene();
@@ -98,7 +99,10 @@ double least_output_bytes(const Simulation<Dim>& sim) {
   const double steps = std::floor(s.time.end / s.time.max_dt);
   const double bodies = sim.bodies() ? static_cast<double>(s.bodies.size()) : 0.0;
   const double per_step = 8.0 * 6 + bodies * 8.0 * 23 + 8.0 * 2 * static_cast<double>(s.probes.size());
-  return frames * per_particle * static_cast<double>(sim.particles().size()) + steps * per_step;
+  // a checkpoint (one at least, where a signal stops the run), and its next one beside it as it is written:
+  // per particle 7 Dim + 3 doubles and 4 integers of 8 bytes (Particles::save, the neighbour list's)
+  const double checkpoint = 2 * 8.0 * (7 * Dim + 7) * static_cast<double>(sim.particles().size());
+  return frames * per_particle * static_cast<double>(sim.particles().size()) + steps * per_step + checkpoint;
 }
 
 // Before the run: the output can be made, and its disk has room for what the run will write at the least.
@@ -116,41 +120,16 @@ void check_output_room(const Simulation<Dim>& sim, const std::string& out_path) 
         sim.particles().size(), format_bytes(static_cast<double>(space.available))));
 }
 
+// What `flotsam run` was given: to print the command that resumes it
+struct RunCommand {
+  std::string scene_path;
+  std::vector<std::string> sets;
+  bool energy_budget = false;
+  bool resume = false;
+};
+
 template <int Dim>
-int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
-  Simulation<Dim> sim(scene);
-  sim.measure_energy(energy_budget);
-  check_output_room(sim, out_path);
-  print_plan(sim);
-  RunAttributes attr{FLOTSAM_VERSION, to_yaml(scene), scene.fluid.model, Dim, scene.fluid.density,
-                     scene.fluid.spacing, sim.smoothing_length(), scene.gravity};
-  Output out(out_path, attr, scene.output.fields);
-  sim.declare_output(out);
-  const bool tty = isatty(fileno(stderr));
-  auto progress = [&](const RunProgress& r) {
-    if (!tty) return;
-    const double rate = r.steps / std::max(r.wall, 1e-9);
-    const double eta = r.time > 0 ? r.wall * (r.end - r.time) / r.time : -1;
-    fmt::print(stderr, "\r  t = {:.4f} / {:.4g} s   step {}   {:.1f} steps/s   ETA {}   ", r.time, r.end, r.steps,
-               rate, clock_text(eta));
-  };
-  int status = 0;
-  try {
-    sim.run(&out, progress);
-  } catch (const std::exception& e) {
-    if (tty) fmt::print(stderr, "\n");
-    fmt::print(stderr, "flotsam: run stopped: {}\n  the output {} holds {} frames up to the last good step\n",
-               e.what(), out.path(), out.frames());
-    status = 3;
-  }
-  if (tty && status == 0) fmt::print(stderr, "\n");
-  if (const int signal = sim.stopped_by(); signal != 0) {
-    fmt::print(stderr, "flotsam: stopped by {} after step {} (t = {:.6g} s of {:.6g} s); the output {} is closed with {} frames, the last at "
-               "t = {:.6g} s\n",
-               signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : fmt::format("signal {}", signal), sim.steps(),
-               sim.time(), scene.time.end, out.path(), out.frames(), out.last_frame_time());
-    status = 128 + signal;
-  }
+int report(const Simulation<Dim>& sim, const Scene& scene, Output& out, bool energy_budget, int status) {
   const auto& p = sim.particles();
   const double wall = sim.wall_time();
   fmt::print("summary: {} steps to t = {:.6g} s in {:.2f} s wall ({} threads); {:.3g} particle-steps/s; {} frames -> {}\n",
@@ -210,6 +189,124 @@ int run(const Scene& scene, const std::string& out_path, bool energy_budget) {
   return status;
 }
 
+
+// The command that resumes a run from its checkpoint, as this one was started
+std::string resume_command(const RunCommand& c, const std::string& out_path) {
+  std::string cmd = fmt::format("flotsam run {} --resume {}", c.scene_path, out_path);
+  for (const auto& s : c.sets) cmd += fmt::format(" --set '{}'", s);
+  return cmd;
+}
+
+template <int Dim>
+int run(const Scene& scene, const std::string& out_path, const RunCommand& command) {
+  const bool resuming = command.resume;
+  auto sim = std::make_unique<Simulation<Dim>>(scene);
+  sim->measure_energy(command.energy_budget);
+  const std::string checkpoint_file = checkpoint_path(out_path);
+  const double every = scene.output.checkpoint_every;
+  double next_checkpoint = every, last_checkpoint_time = -1;
+  Output::Rows rows;
+  if (resuming) {
+    const StateArchive a = read_checkpoint(checkpoint_file);
+    if (const auto changes = scene_changes(a, scene); !changes.empty())
+      throw std::runtime_error(fmt::format(
+          "cannot resume {} from its checkpoint {}: the scene differs from the one the run was started with, in what "
+          "changes its path (only time.end, output.every, output.file, output.checkpoint_every and health.* may "
+          "change):\n  {}",
+          out_path, checkpoint_file, fmt::join(changes, "\n  ")));
+    sim->restore(a);
+    const auto& r = a.integers("output/rows");
+    rows = {static_cast<std::uint64_t>(r.at(0)), static_cast<std::uint64_t>(r.at(1)), static_cast<std::uint64_t>(r.at(2)),
+            static_cast<std::uint64_t>(r.at(3)), static_cast<std::uint64_t>(r.at(4))};
+    next_checkpoint = a.real("checkpoint/next");
+    last_checkpoint_time = sim->time();
+    if (sim->time() >= scene.time.end - 1e-12)
+      throw std::runtime_error(fmt::format("cannot resume {}: its checkpoint is at t = {:.6g} s, the scene's end "
+                                           "(time.end); give a later time.end to go on",
+                                           out_path, sim->time()));
+  } else {
+    check_output_room(*sim, out_path);
+  }
+  print_plan(*sim);
+  RunAttributes attr{FLOTSAM_VERSION, to_yaml(scene), scene.fluid.model, Dim, scene.fluid.density,
+                     scene.fluid.spacing, sim->smoothing_length(), scene.gravity};
+  Output out(out_path, attr, scene.output.fields, resuming);
+  sim->declare_output(out);
+  if (resuming) {
+    out.resume(rows);
+    fmt::print("resumed from {} at step {}, t = {:.6g} s; {} frames kept\n", checkpoint_file, sim->steps(), sim->time(),
+               out.frames());
+  }
+  const bool tty = isatty(fileno(stderr));
+  auto progress = [&](const RunProgress& r) {
+    if (!tty) return;
+    const double rate = r.steps / std::max(r.wall, 1e-9);
+    const double eta = r.time > 0 ? r.wall * (r.end - r.time) / r.time : -1;
+    fmt::print(stderr, "\r  t = {:.4f} / {:.4g} s   step {}   {:.1f} steps/s   ETA {}   ", r.time, r.end, r.steps,
+               rate, clock_text(eta));
+  };
+  // Checkpoints: every `every` simulated seconds (their times part of the run's state, so that a resumed
+  // run writes them where the uninterrupted one does), or wall-clock seconds since the last one.
+  std::size_t checkpoints = 0;
+  double checkpoint_seconds = 0, last_checkpoint_wall = omp_get_wtime();
+  const auto due = [&] {
+    if (!(every > 0)) return false;
+    if (scene.output.checkpoint_wall) return omp_get_wtime() - last_checkpoint_wall >= every;
+    return sim->time() >= next_checkpoint - 1e-9 * every;
+  };
+  const auto write = [&] {
+    const double t0 = omp_get_wtime();
+    out.flush();
+    StateArchive a;
+    sim->save(a);
+    put_scene(a, scene);
+    const Output::Rows r = out.rows();
+    a.put_integers("output/rows", std::vector<std::uint64_t>{r.frames, r.frame_rows, r.stats, r.probes, r.bodies});
+    if (!scene.output.checkpoint_wall && every > 0)
+      while (next_checkpoint <= sim->time() + 1e-9 * every) next_checkpoint += every;
+    a.put("checkpoint/next", next_checkpoint);
+    write_checkpoint(checkpoint_file, a);
+    last_checkpoint_time = sim->time();
+    ++checkpoints;
+    last_checkpoint_wall = omp_get_wtime();
+    checkpoint_seconds += last_checkpoint_wall - t0;
+    sim->add_wall_time(last_checkpoint_wall - t0);
+  };
+  int status = 0;
+  try {
+    for (;;) {
+      sim->run(&out, progress, {}, due);
+      if (sim->stopped_by() != 0 || sim->time() >= scene.time.end - 1e-12) break;
+      write();  // run() paused for it
+    }
+    if (sim->stopped_by() != 0) {
+      write();
+      sim->write_stop_frame(out);
+    }
+  } catch (const std::exception& e) {
+    if (tty) fmt::print(stderr, "\n");
+    fmt::print(stderr, "flotsam: run stopped: {}\n  the output {} holds {} frames up to the last good step\n", e.what(),
+               out.path(), out.frames());
+    if (last_checkpoint_time >= 0)
+      fmt::print(stderr, "  its last checkpoint, at t = {:.6g} s, is {} (resume: {})\n", last_checkpoint_time,
+                 checkpoint_file, resume_command(command, out_path));
+    status = 3;
+  }
+  if (tty && status == 0) fmt::print(stderr, "\n");
+  if (const int signal = sim->stopped_by(); signal != 0 && status == 0) {
+    fmt::print(stderr, "flotsam: stopped by {} after step {} (t = {:.6g} s of {:.6g} s); the output {} is closed with {} frames, the last at "
+               "t = {:.6g} s; the checkpoint {} holds the run's state there. Resume it with:\n  {}\n",
+               signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : fmt::format("signal {}", signal), sim->steps(),
+               sim->time(), scene.time.end, out.path(), out.frames(), out.last_frame_time(), checkpoint_file,
+               resume_command(command, out_path));
+    status = 128 + signal;
+  }
+  if (checkpoints > 0)
+    fmt::print("checkpoints: {} written to {}, {:.3g} s in all\n", checkpoints, checkpoint_file, checkpoint_seconds);
+  const Simulation<Dim>& sim_ref = *sim;
+  return report(sim_ref, scene, out, command.energy_budget, status);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -230,6 +327,11 @@ int main(int argc, char** argv) {
   bool energy_budget = false;
   run_cmd->add_flag("--energy-budget", energy_budget,
                     "print each stage's change of the water's kinetic and potential energy at the end");
+  std::string resume_path;
+  run_cmd->add_option("--resume", resume_path,
+                      "go on with this run's output from its last checkpoint (RUN.checkpoint.h5 beside it), "
+                      "appending to it (docs/reliability.md)")
+      ->check(CLI::ExistingFile);
   CLI::App* check_cmd = app.add_subcommand("check", "validate a scene and print it resolved, with its stages");
   add_common(check_cmd);
   CLI::App* study_cmd = app.add_subcommand("study", "run a scene over a grid of overrides and tabulate error against run time");
@@ -267,9 +369,15 @@ int main(int argc, char** argv) {
       });
       return 0;
     }
+    if (!resume_path.empty()) {
+      if (!out_path.empty() && std::filesystem::absolute(out_path) != std::filesystem::absolute(resume_path))
+        throw std::runtime_error(fmt::format("--resume {} goes on in that file; -o {} names another", resume_path, out_path));
+      out_path = resume_path;
+    }
     if (out_path.empty()) out_path = scene.output.file;
     install_stop_handlers();
-    return with_dimension(scene.dimension, [&]<int Dim>() { return run<Dim>(scene, out_path, energy_budget); });
+    const RunCommand command{scene_path, sets, energy_budget, !resume_path.empty()};
+    return with_dimension(scene.dimension, [&]<int Dim>() { return run<Dim>(scene, out_path, command); });
   } catch (const SceneError& e) {
     fmt::print(stderr, "flotsam: {}\n", e.what());
     return 2;

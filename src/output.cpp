@@ -20,13 +20,24 @@ const char* stat_names[] = {"time", "dt", "wall_time", "kinetic_energy", "max_ve
                             "ppe_iterations", "ppe_residual", "water_volume"};
 constexpr int stat_count = 8;
 
+// An attribute made anew: a resumed run's file has it from the first run (the scene's text may have
+// changed its end)
+H5::Attribute new_attribute(H5::H5Object& o, const std::string& name, const H5::DataType& type, const H5::DataSpace& space) {
+  if (o.attrExists(name)) o.removeAttr(name);
+  return o.createAttribute(name, type, space);
+}
 void string_attribute(H5::H5Object& o, const std::string& name, const std::string& value) {
   H5::StrType t(H5::PredType::C_S1, H5T_VARIABLE);
-  o.createAttribute(name, t, H5::DataSpace(H5S_SCALAR)).write(t, value);
+  new_attribute(o, name, t, H5::DataSpace(H5S_SCALAR)).write(t, value);
 }
 template <class T>
 void scalar_attribute(H5::H5Object& o, const std::string& name, const H5::PredType& type, T value) {
-  o.createAttribute(name, type, H5::DataSpace(H5S_SCALAR)).write(type, &value);
+  new_attribute(o, name, type, H5::DataSpace(H5S_SCALAR)).write(type, &value);
+}
+// groups and data sets: a resumed run's file holds them already
+template <class Location>
+H5::Group group(Location& parent, const std::string& name) {
+  return parent.nameExists(name) ? parent.openGroup(name) : parent.createGroup(name);
 }
 
 std::string bytes_text(double b) {
@@ -59,11 +70,16 @@ void check_output_path(const std::string& path) {
 }
 
 struct Output::Impl {
-  explicit Impl(const std::string& path) : file(path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, swmr_access()) {}
-  // SWMR needs the latest file format (superblock 3)
-  static H5::FileAccPropList swmr_access() {
+  Impl(const std::string& path, bool reopen)
+      : file(path, reopen ? H5F_ACC_RDWR : H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, swmr_access(reopen)) {}
+  // SWMR needs the latest file format (superblock 3); a reopened file may be a killed run's, its
+  // writer's mark still set
+  static H5::FileAccPropList swmr_access(bool reopen) {
     H5::FileAccPropList fapl;
     fapl.setLibverBounds(H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+    hbool_t clear = true;
+    if (reopen && H5Pset(fapl.getId(), "clear_status_flags", &clear) < 0)
+      throw std::runtime_error("this HDF5 library cannot clear a file's status flags");
     return fapl;
   }
   H5::H5File file;
@@ -92,6 +108,7 @@ namespace {
 constexpr hsize_t frame_chunk = 16384;  // rows of a frame dataset's chunk
 
 H5::DataSet growing_dataset(H5::Group& g, const char* name, const H5::PredType& type, hsize_t chunk = 4096) {
+  if (g.nameExists(name)) return g.openDataSet(name);
   hsize_t dims = 0, maxdims = H5S_UNLIMITED;
   H5::DSetCreatPropList prop;
   prop.setChunk(1, &chunk);
@@ -110,6 +127,7 @@ void append(H5::DataSet& ds, const std::vector<T>& v, hsize_t start, const H5::P
 bool is_ppe(int k) { return k == 5 || k == 6; }
 
 H5::DataSet growing_table(H5::Group& g, const char* name, hsize_t columns, hsize_t rows = 1024) {
+  if (g.nameExists(name)) return g.openDataSet(name);
   hsize_t dims[2] = {0, columns}, maxdims[2] = {H5S_UNLIMITED, columns}, chunk[2] = {rows, columns};
   H5::DSetCreatPropList prop;
   prop.setChunk(2, chunk);
@@ -130,6 +148,7 @@ const char* body_columns[] = {"position", "orientation", "velocity", "angular_ve
 
 // A scalar written once at the end: its storage made now, so that the write is raw data only (SWMR).
 H5::DataSet scalar_dataset(H5::Group& g, const char* name, const H5::DataType& type) {
+  if (g.nameExists(name)) return g.openDataSet(name);
   H5::DSetCreatPropList prop;
   prop.setAllocTime(H5D_ALLOC_TIME_EARLY);
   return g.createDataSet(name, type, H5::DataSpace(H5S_SCALAR), prop);
@@ -138,13 +157,13 @@ constexpr std::size_t note_length = 512;  // bytes of /validation/<name>/note, a
 const char* validation_series[] = {"time", "value", "reference_time", "reference_value", "run_value"};
 }  // namespace
 
-Output::Output(const std::string& path, const RunAttributes& a, const std::vector<std::string>& fields)
+Output::Output(const std::string& path, const RunAttributes& a, const std::vector<std::string>& fields, bool reopen)
     : path_(path), dimension_(a.dimension), fields_(fields), pressure_solve_(a.fluid_model != "wcsph") {
   H5::Exception::dontPrint();
   try {
-    impl_ = std::make_unique<Impl>(path);
+    impl_ = std::make_unique<Impl>(path, reopen);
   } catch (const H5::Exception& e) {
-    throw std::runtime_error(fmt::format("{}: cannot create the output file ({})", path, e.getDetailMsg()));
+    throw std::runtime_error(fmt::format("{}: cannot {} the output file ({})", path, reopen ? "reopen" : "create", e.getDetailMsg()));
   }
   auto& f = impl_->file;
   string_attribute(f, "program_version", a.program_version);
@@ -156,16 +175,16 @@ Output::Output(const std::string& path, const RunAttributes& a, const std::vecto
   scalar_attribute(f, "smoothing_length", H5::PredType::NATIVE_DOUBLE, a.smoothing_length);
   {
     hsize_t n = a.gravity.size();
-    f.createAttribute("gravity", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &n))
+    new_attribute(f, "gravity", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &n))
         .write(H5::PredType::NATIVE_DOUBLE, a.gravity.data());
   }
-  H5::Group stats = f.createGroup("/stats");
+  H5::Group stats = group(f, "/stats");
   for (int k = 0; k < stat_count; ++k) {
     if (is_ppe(k) && !pressure_solve_) continue;
     impl_->stats[k] = growing_dataset(stats, stat_names[k], k == 5 ? H5::PredType::NATIVE_INT : H5::PredType::NATIVE_DOUBLE);
   }
   // The frames, one after the other in each dataset: frame k is rows offset[k] .. offset[k] + count[k].
-  H5::Group frames = f.createGroup("/frames");
+  H5::Group frames = group(f, "/frames");
   impl_->frame_time = growing_dataset(frames, "time", H5::PredType::NATIVE_DOUBLE);
   impl_->frame_offset = growing_dataset(frames, "offset", H5::PredType::NATIVE_UINT64);
   impl_->frame_count = growing_dataset(frames, "count", H5::PredType::NATIVE_UINT64);
@@ -219,9 +238,9 @@ void Output::declare_coupling() {
 
 void Output::declare_probes(const std::vector<ProbeAttributes>& probes) {
   if (probes.empty()) return;
-  H5::Group group = impl_->file.createGroup("/probes");
+  H5::Group all = group(impl_->file, "/probes");
   for (const auto& probe : probes) {
-    H5::Group g = group.createGroup(probe.name);
+    H5::Group g = group(all, probe.name);
     string_attribute(g, "kind", probe.kind);
     string_attribute(g, "unit", probe.unit);
     impl_->probe_time.push_back(growing_dataset(g, "time", H5::PredType::NATIVE_DOUBLE));
@@ -235,20 +254,20 @@ void Output::declare_probes(const std::vector<ProbeAttributes>& probes) {
 void Output::declare_bodies(const std::vector<BodyAttributes>& bodies) {
   if (bodies.empty()) return;
   ensure_body_field();
-  H5::Group group = impl_->file.createGroup("/bodies");
+  H5::Group all = group(impl_->file, "/bodies");
   for (const auto& b : bodies) {
-    H5::Group g = group.createGroup(b.name);
+    H5::Group g = group(all, b.name);
     string_attribute(g, "shape", b.shape);
     string_attribute(g, "coupling", b.coupling);
     scalar_attribute(g, "mass", H5::PredType::NATIVE_DOUBLE, b.mass);
     scalar_attribute(g, "volume", H5::PredType::NATIVE_DOUBLE, b.volume);
     hsize_t dims[2] = {3, 3};
-    g.createAttribute("inertia", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims))
+    new_attribute(g, "inertia", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims))
         .write(H5::PredType::NATIVE_DOUBLE, b.inertia.data());
     hsize_t three = 3, four = 4;
-    g.createAttribute("shape_origin", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &three))
+    new_attribute(g, "shape_origin", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &three))
         .write(H5::PredType::NATIVE_DOUBLE, b.shape_origin.data());
-    g.createAttribute("shape_axes", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &four))
+    new_attribute(g, "shape_axes", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, &four))
         .write(H5::PredType::NATIVE_DOUBLE, b.shape_axes.data());
     std::array<H5::DataSet, 8> sets;
     sets[0] = growing_dataset(g, "time", H5::PredType::NATIVE_DOUBLE);
@@ -261,9 +280,9 @@ void Output::declare_bodies(const std::vector<BodyAttributes>& bodies) {
 void Output::declare_obstacles(const std::vector<std::pair<std::string, std::string>>& name_shape, int first_index) {
   if (name_shape.empty()) return;
   ensure_body_field();
-  H5::Group group = impl_->file.createGroup("/obstacles");
+  H5::Group all = group(impl_->file, "/obstacles");
   for (std::size_t k = 0; k < name_shape.size(); ++k) {
-    H5::Group g = group.createGroup(name_shape[k].first);
+    H5::Group g = group(all, name_shape[k].first);
     string_attribute(g, "shape", name_shape[k].second);
     scalar_attribute(g, "body_index", H5::PredType::NATIVE_INT, first_index + static_cast<int>(k));
   }
@@ -324,6 +343,51 @@ void Output::guarded(F&& write) {
     failed_ = true;
     throw;
   }
+}
+
+Output::Rows Output::rows() const {
+  if (!pending_.empty() || !pending_probes_.empty() || !pending_body_time_.empty())
+    throw std::logic_error("Output::rows: rows are still pending (flush first)");
+  return {frame_times_.size(), frame_rows_, impl_->stat_rows, impl_->probe_rows, impl_->body_rows};
+}
+
+void Output::resume(const Rows& rows) {
+  guarded([&] {
+    const auto cut = [&](H5::DataSet& ds, hsize_t n) {
+      if (ds.getId() <= 0) return;  // not in this run's file
+      H5::DataSpace space = ds.getSpace();
+      hsize_t dims[2] = {0, 0};
+      const int rank = space.getSimpleExtentDims(dims);
+      if (dims[0] < n)
+        throw std::runtime_error(fmt::format("{}: it holds {} rows of {} where its checkpoint counted {}: it is not the "
+                                             "file the checkpoint was written for",
+                                             path_, dims[0], ds.getObjName(), n));
+      dims[0] = n;
+      if (rank > 0) ds.extend(dims);
+    };
+    for (auto& ds : impl_->stats) cut(ds, rows.stats);
+    if (coupling_) cut(impl_->coupling, rows.stats), cut(impl_->coupling_residual, rows.stats), cut(impl_->coupling_ppe, rows.stats);
+    for (auto& ds : impl_->probe_time) cut(ds, rows.probes);
+    for (auto& ds : impl_->probe_value) cut(ds, rows.probes);
+    for (auto& sets : impl_->body_sets)
+      for (auto& ds : sets) cut(ds, rows.bodies);
+    cut(impl_->frame_time, rows.frames), cut(impl_->frame_offset, rows.frames), cut(impl_->frame_count, rows.frames);
+    for (auto& [name, ds] : impl_->frame_fields) cut(ds, rows.frame_rows);
+    if (impl_->has_body) cut(impl_->frame_body, rows.frame_rows);
+    for (auto& v : impl_->validation)
+      for (auto& ds : v.series) cut(ds, 0);
+    impl_->stat_rows = rows.stats, impl_->probe_rows = rows.probes, impl_->body_rows = rows.bodies;
+    frame_times_.assign(rows.frames, 0.0);
+    std::vector<std::uint64_t> counts(rows.frames);
+    if (rows.frames > 0) {
+      impl_->frame_time.read(frame_times_.data(), H5::PredType::NATIVE_DOUBLE);
+      impl_->frame_count.read(counts.data(), H5::PredType::NATIVE_UINT64);
+    }
+    frame_sizes_.assign(counts.begin(), counts.end());
+    frame_rows_ = rows.frame_rows;
+    impl_->file.flush(H5F_SCOPE_GLOBAL);
+    write_xdmf();
+  });
 }
 
 void Output::flush() {
@@ -389,10 +453,10 @@ void Output::write_frame_now(double time, const Particles<Dim>& p) {
 
 void Output::declare_validation(const std::vector<ValidationResult>& entries) {
   if (entries.empty()) return;
-  H5::Group group = impl_->file.createGroup("/validation");
+  H5::Group all = group(impl_->file, "/validation");
   const H5::StrType note_type(H5::PredType::C_S1, note_length);
   for (const auto& r : entries) {
-    H5::Group g = group.createGroup(r.name);
+    H5::Group g = group(all, r.name);
     string_attribute(g, "quantity", r.what);
     string_attribute(g, "unit", r.unit);
     string_attribute(g, "measure", r.measure);

@@ -36,7 +36,10 @@ struct RunAttributes {
 
 class Output {
  public:
-  Output(const std::string& path, const RunAttributes& attributes, const std::vector<std::string>& fields);
+  // reopen: a run resumed from its checkpoint goes on in its file; the declare_* calls then open what
+  // they would make, and resume() cuts the file back to the checkpoint's rows.
+  Output(const std::string& path, const RunAttributes& attributes, const std::vector<std::string>& fields,
+         bool reopen = false);
   ~Output();
 
   template <int Dim>
@@ -81,6 +84,14 @@ class Output {
   // The file takes no new object after this; write_frame starts it if it has not been.
   void start_writing();
   void flush();  // statistics rows, then the HDF5 buffers to disk
+  // The rows the file holds of each kind, after a flush: a checkpoint's record of the output.
+  struct Rows {
+    std::uint64_t frames = 0, frame_rows = 0, stats = 0, probes = 0, bodies = 0;
+  };
+  Rows rows() const;
+  // After the declarations of a reopened file: every dataset cut back to `rows` (the validation's
+  // series, written at the end, to none), so that the resumed run appends where the checkpoint was.
+  void resume(const Rows& rows);
   std::size_t frames() const { return frame_times_.size(); }
   double last_frame_time() const { return frame_times_.empty() ? -1.0 : frame_times_.back(); }
   bool failed() const { return failed_; }  // a write failed (a full disk): the file holds what it held before

@@ -964,6 +964,21 @@ Scene parse(const YAML::Node& root, const Context& c) {
     s.output.file = text(out, "file", "");
     s.output.every = number(out, "every", "the output interval (s)", positive, s.time.end / 100);
     s.output.fields = choices(out, "fields", fields, fields);
+    if (out.has("checkpoint_every")) {
+      // simulated seconds, or {wall: seconds} of the wall clock
+      if (out["checkpoint_every"].IsMap()) {
+        Map cm(c, out["checkpoint_every"], "output.checkpoint_every");
+        if (!cm.has("wall")) cm.missing("wall", "the wall-clock seconds between checkpoints");
+        s.output.checkpoint_every = number(cm, "wall", "the wall-clock seconds between checkpoints", positive);
+        s.output.checkpoint_wall = true;
+        cm.finish();
+      } else {
+        s.output.checkpoint_every = number(out, "checkpoint_every",
+                                           "the simulated seconds between checkpoints, or {wall: seconds}", positive);
+      }
+    } else {
+      out["checkpoint_every"];
+    }
     out.finish();
   } else {
     top["output"];
@@ -1266,6 +1281,11 @@ std::string to_yaml(const Scene& s) {
   e << YAML::Key << "file" << YAML::Value << s.output.file;
   e << YAML::Key << "every" << YAML::Value << s.output.every;
   e << YAML::Key << "fields" << YAML::Value << YAML::Flow << s.output.fields;
+  if (s.output.checkpoint_every > 0) {
+    e << YAML::Key << "checkpoint_every" << YAML::Value;
+    if (s.output.checkpoint_wall) e << YAML::Flow << YAML::BeginMap << YAML::Key << "wall" << YAML::Value << s.output.checkpoint_every << YAML::EndMap;
+    else e << s.output.checkpoint_every;
+  }
   e << YAML::EndMap;
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";

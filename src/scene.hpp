@@ -195,6 +195,10 @@ struct Scene {
     std::string file;
     double every = 0.01;
     std::vector<std::string> fields;
+    // checkpoints (docs/reliability.md): every this many seconds of the simulated clock, or of the wall
+    // clock (checkpoint_wall); 0: none
+    double checkpoint_every = 0;
+    bool checkpoint_wall = false;
   } output;
 };
 

@@ -790,7 +790,7 @@ void Simulation<Dim>::step() {
 
 template <int Dim>
 void Simulation<Dim>::run(Output* output, const std::function<void(const RunProgress&)>& progress,
-                          std::optional<double> until) {
+                          std::optional<double> until, const std::function<bool()>& pause) {
   output_ = output;
   run_start_ = omp_get_wtime() - wall_;
   const bool start = steps_ == 0;
@@ -817,6 +817,7 @@ void Simulation<Dim>::run(Output* output, const std::function<void(const RunProg
         progress({time_, scene_.time.end, wall_, steps_});
         last_report = wall_;
       }
+      if (pause && pause()) break;
     }
   } catch (...) {
     wall_ = omp_get_wtime() - run_start_;
@@ -828,11 +829,70 @@ void Simulation<Dim>::run(Output* output, const std::function<void(const RunProg
     output_ = nullptr;
     throw;
   }
-  // a run asked to stop ends with a frame of where it stopped
-  if (stopped_by_ != 0 && output_ && output_->frames() > 0 && output_->last_frame_time() < time_)
-    output_->write_frame(time_, particles_);
   if (output_) output_->flush();
   output_ = nullptr;
+}
+
+template <int Dim>
+void Simulation<Dim>::write_stop_frame(Output& output) {
+  // a run asked to stop ends with a frame of where it stopped
+  if (output.frames() > 0 && output.last_frame_time() < time_) output.write_frame(time_, particles_);
+  output.flush();
+}
+
+template <int Dim>
+void Simulation<Dim>::save(StateArchive& a) const {
+  a.put_text("simulation/model", scene_.fluid.model);
+  a.put_integer("simulation/dimension", Dim);
+  a.put("simulation/clock", std::vector<double>{time_, dt_, next_frame_, wall_});
+  a.put_integers("simulation/counters",
+                 std::vector<std::size_t>{steps_, spilled_, collisions_, kept_out_, through_walls_.most,
+                                          through_walls_.first_particle, shortfall_.steps,
+                                          static_cast<std::size_t>(coupling_iterations_),
+                                          static_cast<std::size_t>(coupling_ppe_iterations_)});
+  a.put("simulation/firsts", std::vector<double>{first_spill_, first_collision_, first_kept_out_,
+                                                 through_walls_.first_time, energy_gain_, coupling_residual_,
+                                                 shortfall_.worst, shortfall_.at});
+  a.put_text("simulation/through_walls_first_wall", through_walls_.first_wall);
+  a.put_text("simulation/shortfall_body", shortfall_.body);
+  a.put("simulation/probe_values", probe_values_);
+  for (const auto& s : stages_) a.put("stages/" + s.name, std::vector<double>{s.seconds, s.kinetic, s.potential});
+  particles_.save(a);
+  if (isph_) isph_->save(a);
+  if (wcsph_) wcsph_->save(a);
+  if (bodies_) bodies_->save(a);
+  validation_.save(a);
+}
+
+template <int Dim>
+void Simulation<Dim>::restore(const StateArchive& a) {
+  if (a.text("simulation/model") != scene_.fluid.model || a.integer("simulation/dimension") != Dim)
+    throw std::runtime_error(fmt::format("checkpoint: it holds a {}D {} run, the scene is a {}D {} one",
+                                         a.integer("simulation/dimension"), a.text("simulation/model"), Dim,
+                                         scene_.fluid.model));
+  const auto& clock = a.reals("simulation/clock");
+  time_ = clock.at(0), dt_ = clock.at(1), next_frame_ = clock.at(2), wall_ = clock.at(3);
+  std::vector<std::size_t> n;
+  a.get_integers("simulation/counters", n);
+  steps_ = n.at(0), spilled_ = n.at(1), collisions_ = n.at(2), kept_out_ = n.at(3), through_walls_.most = n.at(4);
+  through_walls_.first_particle = n.at(5), shortfall_.steps = n.at(6);
+  coupling_iterations_ = static_cast<int>(n.at(7)), coupling_ppe_iterations_ = static_cast<int>(n.at(8));
+  const auto& f = a.reals("simulation/firsts");
+  first_spill_ = f.at(0), first_collision_ = f.at(1), first_kept_out_ = f.at(2), through_walls_.first_time = f.at(3);
+  energy_gain_ = f.at(4), coupling_residual_ = f.at(5), shortfall_.worst = f.at(6), shortfall_.at = f.at(7);
+  through_walls_.first_wall = a.text("simulation/through_walls_first_wall");
+  shortfall_.body = a.text("simulation/shortfall_body");
+  probe_values_ = a.reals("simulation/probe_values");
+  for (auto& s : stages_)
+    if (a.has("stages/" + s.name)) {
+      const auto& t = a.reals("stages/" + s.name);
+      s.seconds = t.at(0), s.kinetic = t.at(1), s.potential = t.at(2);
+    }
+  particles_.restore(a);
+  if (isph_) isph_->restore(a);
+  if (wcsph_) wcsph_->restore(a);
+  if (bodies_) bodies_->restore(a);
+  validation_.restore(a);
 }
 
 template <int Dim>

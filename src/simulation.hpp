@@ -91,9 +91,17 @@ class Simulation {
   // Declares in `out` what this run will record beside the frames: probes, bodies, coupling statistics.
   void declare_output(Output& out) const;
 
-  // Runs to scene.time.end (or until `until` if given), writing to `output` when it is set.
+  // Runs to scene.time.end (or until `until` if given), writing to `output` when it is set. After each
+  // step `pause` (if given) may end it early: a checkpoint is due (main.cpp). A signal ends it too
+  // (stopped_by); the frame of where it stopped is then write_stop_frame's.
   void run(Output* output, const std::function<void(const RunProgress&)>& progress = {},
-           std::optional<double> until = {});
+           std::optional<double> until = {}, const std::function<bool()>& pause = {});
+  void write_stop_frame(Output& output);
+  // A checkpoint: the whole state the run carries from one step to the next (state_archive.hpp).
+  // restore() into a Simulation built from the same scene, which then goes on as the saved one would.
+  void save(StateArchive& a) const;
+  void restore(const StateArchive& a);
+  void add_wall_time(double seconds) { wall_ += seconds; }  // time spent outside the steps (checkpoints)
   void step();
 
   // Water volume: the sum of m / rho over the water, taking rho0 for free-surface particles whose

@@ -205,6 +205,22 @@ std::vector<ValidationResult> Validation<Dim>::results() const {
   return out;
 }
 
+template <int Dim>
+void Validation<Dim>::save(StateArchive& a) const {
+  for (const auto& e : entries_) {
+    const std::string name = "validation/" + e.spec->name;
+    a.put(name + "/time", e.time), a.put(name + "/value", e.value), a.put(name + "/last_angle", e.last_angle);
+  }
+}
+
+template <int Dim>
+void Validation<Dim>::restore(const StateArchive& a) {
+  for (auto& e : entries_) {
+    const std::string name = "validation/" + e.spec->name;
+    e.time = a.reals(name + "/time"), e.value = a.reals(name + "/value"), e.last_angle = a.real(name + "/last_angle");
+  }
+}
+
 template class Validation<2>;
 template class Validation<3>;
 

@@ -40,6 +40,9 @@ class Validation {
   std::vector<ValidationResult> results() const;
   // Each entry's name, quantity, unit, measure, relative and tolerance: what the output declares before the run.
   std::vector<ValidationResult> declared() const;
+  // A checkpoint: each entry's samples so far
+  void save(StateArchive& a) const;
+  void restore(const StateArchive& a);
   bool empty() const { return entries_.empty(); }
   std::size_t size() const { return entries_.size(); }
 

@@ -104,7 +104,35 @@ if(DEBIAN_PYTHON)
     --program $<TARGET_FILE:flotsam> --runs 3 --seed 5 --signal term --every 0.01 --end 0.5 --scene ${PROJECT_SOURCE_DIR}/scenes/floating_box_2d.yaml)
   add_test(NAME interrupted_runs_close_their_files COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/kill_test.py
     --program $<TARGET_FILE:flotsam> --runs 3 --seed 6 --signal int)
+
+  # Checkpoints and resume (tools/resume_test.py): runs with bodies, contacts and a hinge stopped at random
+  # moments and resumed from their last checkpoint reproduce the uninterrupted run, every dataset equal
+  # bit for bit on one thread and on two. SIGKILL (the checkpoint every 0.03 s, or every step, so that
+  # kills land in its writes), and SIGTERM, whose message must say how to resume.
+  set(resume_scene ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml)
+  add_test(NAME killed_runs_resume_to_the_uninterrupted_run COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/resume_test.py
+    --program $<TARGET_FILE:flotsam> --scene ${resume_scene} --runs 5 --seed 7)
+  add_test(NAME runs_killed_in_checkpoint_writes_resume COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/resume_test.py
+    --program $<TARGET_FILE:flotsam> --scene ${resume_scene} --runs 4 --seed 8 --set output.checkpoint_every=1e-6)
+  add_test(NAME terminated_runs_resume_to_the_uninterrupted_run COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/resume_test.py
+    --program $<TARGET_FILE:flotsam> --scene ${resume_scene} --runs 3 --seed 9 --signal term)
+  add_test(NAME killed_runs_on_two_threads_resume COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/resume_test.py
+    --program $<TARGET_FILE:flotsam> --scene ${resume_scene} --runs 3 --seed 10 --threads 2)
 endif()
+
+# A resume refused: the scene changed in keys that change the run, each named with both values; a run
+# resumed with a later time.end goes on (its end is one of the keys that may change).
+add_test(NAME resume_fixture COMMAND flotsam run ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml --threads 1
+  -o ${CMAKE_CURRENT_BINARY_DIR}/resume_fixture.h5 --set time.end=0.1)
+set_tests_properties(resume_fixture PROPERTIES FIXTURES_SETUP resume_files)
+add_test(NAME resume_refuses_a_changed_scene COMMAND flotsam run ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml
+  --resume ${CMAKE_CURRENT_BINARY_DIR}/resume_fixture.h5 --set time.end=0.1 --set fluid.viscosity=2e-6 --set time.max_dt=0.001)
+set_tests_properties(resume_refuses_a_changed_scene PROPERTIES FIXTURES_REQUIRED resume_files
+  PASS_REGULAR_EXPRESSION "cannot resume .*resume_fixture.h5 from its checkpoint .*resume_fixture.checkpoint.h5.*\n  fluid.viscosity: 1e-06 in the checkpoint, 2e-06 now\n  time.max_dt: 0.002 in the checkpoint, 0.001 now")
+add_test(NAME resume_refuses_a_run_without_checkpoint COMMAND flotsam run ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml
+  --resume ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml)
+set_tests_properties(resume_refuses_a_run_without_checkpoint PROPERTIES
+  PASS_REGULAR_EXPRESSION "checkpoint .*resume_2d.checkpoint.h5: no such file")
 
 # An output that cannot be written is refused before the run, saying why: a missing directory, a disk
 # without room for what the run will write at the least (docs/reliability.md). A file that is not HDF5
@@ -126,3 +154,7 @@ set_tests_properties(unlock_refuses_a_file_that_is_not_hdf5 PROPERTIES PASS_REGU
 add_test(NAME short_run_with_bodies_and_contacts COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/flood_2d.yaml
   --set time.end=0.03 --set output.every=0.01 -o ${CMAKE_CURRENT_BINARY_DIR}/short_flood.h5)
 set_tests_properties(short_run_with_bodies_and_contacts PROPERTIES PASS_REGULAR_EXPRESSION "summary: [0-9]+ steps to t = 0.03 s")
+add_test(NAME resume_goes_on_to_a_later_end COMMAND flotsam run ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml
+  --threads 1 --resume ${CMAKE_CURRENT_BINARY_DIR}/resume_fixture.h5 --set time.end=0.15)
+set_tests_properties(resume_goes_on_to_a_later_end PROPERTIES FIXTURES_REQUIRED resume_files
+  PASS_REGULAR_EXPRESSION "resumed from .*resume_fixture.checkpoint.h5 at step [0-9]+, t = 0.09[0-9]* s.*summary: [0-9]+ steps to t = 0.15 s")
