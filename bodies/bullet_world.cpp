@@ -282,6 +282,7 @@ void BulletWorld::restore(const StateArchive& a) {
     b.setInterpolationLinearVelocity(get_vector(x));
     b.setInterpolationAngularVelocity(get_vector(x));
     b.setHitFraction(*x++);
+    b.updateInertiaTensor();  // the world-frame inverse inertia, which Bullet derives from the pose
   }
   const auto& saved = a.integers("bullet/manifolds");
   std::size_t count = 0;

@@ -48,7 +48,7 @@ class StateArchive {
   // raw bytes of trivially copyable records (Bullet's contact points), 8 bytes to an integer
   void put_bytes(const std::string& name, const void* data, std::size_t bytes) {
     Integers out((bytes + 7) / 8, 0);
-    std::memcpy(out.data(), data, bytes);
+    if (bytes > 0) std::memcpy(out.data(), data, bytes);  // none: data may be null
     put_integers(name, std::move(out));
     put_integer(name + ".bytes", static_cast<std::int64_t>(bytes));
   }
@@ -87,7 +87,7 @@ class StateArchive {
   void get_bytes(const std::string& name, void* data, std::size_t bytes) const {
     if (static_cast<std::size_t>(integer(name + ".bytes")) != bytes)
       throw std::runtime_error("checkpoint: '" + name + "' was written by a build with records of another size");
-    std::memcpy(data, integers(name).data(), bytes);
+    if (bytes > 0) std::memcpy(data, integers(name).data(), bytes);
   }
 
   const std::map<std::string, Reals>& all_reals() const { return reals_; }

@@ -94,6 +94,7 @@ std::string checkpoint_path(const std::string& output_path) {
 
 void put_scene(StateArchive& a, const Scene& scene) {
   a.put_text("scene/resolved", to_yaml(scene));
+  a.put_text("scene/hash", fmt::format("{:016x}", fnv1a(to_yaml(scene))));  // FNV-1a of the resolved scene
   a.put_text("scene/program_version", FLOTSAM_VERSION);
   std::string files;
   for (const auto& [key, path] : scene_files(scene))

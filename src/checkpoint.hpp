@@ -15,8 +15,8 @@ namespace flotsam {
 
 std::string checkpoint_path(const std::string& output_path);  // RUN.h5 -> RUN.checkpoint.h5
 
-// Puts the scene into the archive: its resolved text, and the contents' hash of each file it reads
-// (meshes, motion tables, reference tables).
+// Puts the scene into the archive: its resolved text and that text's hash, and the contents' hash of
+// each file it reads (meshes, motion tables, reference tables).
 void put_scene(StateArchive& a, const Scene& scene);
 // Why the scene cannot resume this checkpoint: each key whose value differs (with both values), and
 // each file it reads whose contents changed. Empty: it can. Keys that do not change the run's path

@@ -200,8 +200,8 @@ std::string resume_command(const RunCommand& c, const std::string& out_path) {
 template <int Dim>
 int run(const Scene& scene, const std::string& out_path, const RunCommand& command) {
   const bool resuming = command.resume;
-  auto sim = std::make_unique<Simulation<Dim>>(scene);
-  sim->measure_energy(command.energy_budget);
+  Simulation<Dim> sim(scene);
+  sim.measure_energy(command.energy_budget);
   const std::string checkpoint_file = checkpoint_path(out_path);
   const double every = scene.output.checkpoint_every;
   double next_checkpoint = every, last_checkpoint_time = -1;
@@ -214,27 +214,27 @@ int run(const Scene& scene, const std::string& out_path, const RunCommand& comma
           "changes its path (only time.end, output.every, output.file, output.checkpoint_every and health.* may "
           "change):\n  {}",
           out_path, checkpoint_file, fmt::join(changes, "\n  ")));
-    sim->restore(a);
+    sim.restore(a);
     const auto& r = a.integers("output/rows");
     rows = {static_cast<std::uint64_t>(r.at(0)), static_cast<std::uint64_t>(r.at(1)), static_cast<std::uint64_t>(r.at(2)),
             static_cast<std::uint64_t>(r.at(3)), static_cast<std::uint64_t>(r.at(4))};
     next_checkpoint = a.real("checkpoint/next");
-    last_checkpoint_time = sim->time();
-    if (sim->time() >= scene.time.end - 1e-12)
+    last_checkpoint_time = sim.time();
+    if (sim.time() >= scene.time.end - 1e-12)
       throw std::runtime_error(fmt::format("cannot resume {}: its checkpoint is at t = {:.6g} s, the scene's end "
                                            "(time.end); give a later time.end to go on",
-                                           out_path, sim->time()));
+                                           out_path, sim.time()));
   } else {
-    check_output_room(*sim, out_path);
+    check_output_room(sim, out_path);
   }
-  print_plan(*sim);
+  print_plan(sim);
   RunAttributes attr{FLOTSAM_VERSION, to_yaml(scene), scene.fluid.model, Dim, scene.fluid.density,
-                     scene.fluid.spacing, sim->smoothing_length(), scene.gravity};
+                     scene.fluid.spacing, sim.smoothing_length(), scene.gravity};
   Output out(out_path, attr, scene.output.fields, resuming);
-  sim->declare_output(out);
+  sim.declare_output(out);
   if (resuming) {
     out.resume(rows);
-    fmt::print("resumed from {} at step {}, t = {:.6g} s; {} frames kept\n", checkpoint_file, sim->steps(), sim->time(),
+    fmt::print("resumed from {} at step {}, t = {:.6g} s; {} frames kept\n", checkpoint_file, sim.steps(), sim.time(),
                out.frames());
   }
   const bool tty = isatty(fileno(stderr));
@@ -252,36 +252,36 @@ int run(const Scene& scene, const std::string& out_path, const RunCommand& comma
   const auto due = [&] {
     if (!(every > 0)) return false;
     if (scene.output.checkpoint_wall) return omp_get_wtime() - last_checkpoint_wall >= every;
-    return sim->time() >= next_checkpoint - 1e-9 * every;
+    return sim.time() >= next_checkpoint - 1e-9 * every;
   };
   const auto write = [&] {
     const double t0 = omp_get_wtime();
     out.flush();
     StateArchive a;
-    sim->save(a);
+    sim.save(a);
     put_scene(a, scene);
     const Output::Rows r = out.rows();
     a.put_integers("output/rows", std::vector<std::uint64_t>{r.frames, r.frame_rows, r.stats, r.probes, r.bodies});
     if (!scene.output.checkpoint_wall && every > 0)
-      while (next_checkpoint <= sim->time() + 1e-9 * every) next_checkpoint += every;
+      while (next_checkpoint <= sim.time() + 1e-9 * every) next_checkpoint += every;
     a.put("checkpoint/next", next_checkpoint);
     write_checkpoint(checkpoint_file, a);
-    last_checkpoint_time = sim->time();
+    last_checkpoint_time = sim.time();
     ++checkpoints;
     last_checkpoint_wall = omp_get_wtime();
     checkpoint_seconds += last_checkpoint_wall - t0;
-    sim->add_wall_time(last_checkpoint_wall - t0);
+    sim.add_wall_time(last_checkpoint_wall - t0);
   };
   int status = 0;
   try {
     for (;;) {
-      sim->run(&out, progress, {}, due);
-      if (sim->stopped_by() != 0 || sim->time() >= scene.time.end - 1e-12) break;
+      sim.run(&out, progress, {}, due);
+      if (sim.stopped_by() != 0 || sim.time() >= scene.time.end - 1e-12) break;
       write();  // run() paused for it
     }
-    if (sim->stopped_by() != 0) {
+    if (sim.stopped_by() != 0) {
       write();
-      sim->write_stop_frame(out);
+      sim.write_stop_frame(out);
     }
   } catch (const std::exception& e) {
     if (tty) fmt::print(stderr, "\n");
@@ -293,18 +293,17 @@ int run(const Scene& scene, const std::string& out_path, const RunCommand& comma
     status = 3;
   }
   if (tty && status == 0) fmt::print(stderr, "\n");
-  if (const int signal = sim->stopped_by(); signal != 0 && status == 0) {
+  if (const int signal = sim.stopped_by(); signal != 0 && status == 0) {
     fmt::print(stderr, "flotsam: stopped by {} after step {} (t = {:.6g} s of {:.6g} s); the output {} is closed with {} frames, the last at "
                "t = {:.6g} s; the checkpoint {} holds the run's state there. Resume it with:\n  {}\n",
-               signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : fmt::format("signal {}", signal), sim->steps(),
-               sim->time(), scene.time.end, out.path(), out.frames(), out.last_frame_time(), checkpoint_file,
+               signal == SIGINT ? "SIGINT" : signal == SIGTERM ? "SIGTERM" : fmt::format("signal {}", signal), sim.steps(),
+               sim.time(), scene.time.end, out.path(), out.frames(), out.last_frame_time(), checkpoint_file,
                resume_command(command, out_path));
     status = 128 + signal;
   }
   if (checkpoints > 0)
     fmt::print("checkpoints: {} written to {}, {:.3g} s in all\n", checkpoints, checkpoint_file, checkpoint_seconds);
-  const Simulation<Dim>& sim_ref = *sim;
-  return report(sim_ref, scene, out, command.energy_budget, status);
+  return report(sim, scene, out, command.energy_budget, status);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@ add_executable(flotsam_tests main.cpp test_operators.cpp test_neighbours.cpp tes
   test_scene_errors.cpp test_hydrostatic.cpp test_dam_break.cpp test_output.cpp test_wcsph.cpp test_buchner.cpp test_bodies.cpp
   test_meshes.cpp test_damping.cpp test_eddy_viscosity.cpp test_passive_solid.cpp test_tank_motion.cpp test_joints.cpp
   test_absorber.cpp test_obstacles.cpp test_symmetric_product.cpp test_quasi_newton.cpp
-  test_coarse_cholesky.cpp test_validation.cpp test_study.cpp test_health.cpp)
+  test_coarse_cholesky.cpp test_validation.cpp test_study.cpp test_health.cpp test_checkpoint.cpp)
 target_compile_definitions(flotsam_tests PRIVATE FLOTSAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLOTSAM_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   FLOTSAM_PROGRAM="$<TARGET_FILE:flotsam>")
 add_dependencies(flotsam_tests flotsam)  # the study tests run the program itself
@@ -116,6 +116,9 @@ if(DEBIAN_PYTHON)
     --program $<TARGET_FILE:flotsam> --scene ${resume_scene} --runs 4 --seed 8 --set output.checkpoint_every=1e-6)
   add_test(NAME terminated_runs_resume_to_the_uninterrupted_run COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/resume_test.py
     --program $<TARGET_FILE:flotsam> --scene ${resume_scene} --runs 3 --seed 9 --signal term)
+  # 3D: a box turning about a tilted axis (Bullet's world-frame inertia follows its pose) and a hinge about x
+  add_test(NAME killed_3d_runs_resume_to_the_uninterrupted_run COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/resume_test.py
+    --program $<TARGET_FILE:flotsam> --scene ${PROJECT_SOURCE_DIR}/tests/data/resume_3d.yaml --runs 3 --seed 11)
   add_test(NAME killed_runs_on_two_threads_resume COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/resume_test.py
     --program $<TARGET_FILE:flotsam> --scene ${resume_scene} --runs 3 --seed 10 --threads 2)
 endif()

@@ -75,7 +75,7 @@ def main():
     env = dict(os.environ, OMP_WAIT_POLICY="passive")
     sets = [x for s in a.set for x in ("--set", s)]
     base = [a.program, "run", a.scene, "--threads", str(a.threads)] + sets
-    failures = 0
+    failures = ended = 0
     with tempfile.TemporaryDirectory(prefix="flotsam_resume_") as tmp:
         ref = os.path.join(tmp, "uninterrupted.h5")
         t0 = time.monotonic()
@@ -107,13 +107,14 @@ def main():
             while not os.path.exists(checkpoint) and p.poll() is None and time.monotonic() < started + 120:
                 time.sleep(0.005)
             since = time.monotonic() - started
-            wait = rng.uniform(0.0, max(duration - since, 0.05))
+            wait = rng.uniform(0.0, max(0.8 * (duration - since), 0.05))  # within the run, on a busier machine too
             time.sleep(wait)
             p.send_signal(sig)
             _, stderr = p.communicate()
             rc = p.returncode
             try:
                 if rc == status:
+                    ended += 1
                     print(f"run {trial + 1}: it ended before the signal; not counted")
                     continue
                 if a.signal != "kill" and rc != 128 + sig:
@@ -142,9 +143,11 @@ def main():
             except Exception as e:  # noqa: BLE001 - any failure is the finding
                 failures += 1
                 print(f"run {trial + 1}: SIG{a.signal.upper()} after {since + wait:.2f} s: FAILED: {e}")
-    print(f"{a.runs - failures} of {a.runs} runs stopped by SIG{a.signal.upper()} and resumed reproduced the "
-          f"uninterrupted run ({a.threads} thread{'s' if a.threads > 1 else ''})")
-    return 1 if failures else 0
+    stopped = a.runs - ended
+    print(f"{stopped - failures} of {stopped} runs stopped by SIG{a.signal.upper()} and resumed reproduced the "
+          f"uninterrupted run ({a.threads} thread{'s' if a.threads > 1 else ''})"
+          + (f"; {ended} ended before the signal" if ended else ""))
+    return 1 if failures or stopped == 0 else 0
 
 
 if __name__ == "__main__":
