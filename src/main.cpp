@@ -114,7 +114,7 @@ void check_output_room(const Simulation<Dim>& sim, const std::string& out_path) 
   const double need = least_output_bytes(sim);
   if (!ec && need > static_cast<double>(space.available))
     throw std::runtime_error(fmt::format(
-        "output {}: the run will write at least {} ({:.0f} frames of {} particles, and the statistics) and its disk has "
+        "output {}: the run will write at least {} ({:.0f} frames of {} particles, the statistics and two checkpoints) and its disk has "
         "{} free; write fewer frames (output.every), fewer output.fields, or elsewhere (-o)",
         out_path, format_bytes(need), least_frames(sim.scene()),
         sim.particles().size(), format_bytes(static_cast<double>(space.available))));

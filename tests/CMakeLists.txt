@@ -147,7 +147,7 @@ set_tests_properties(run_refuses_a_missing_output_directory PROPERTIES
 add_test(NAME run_refuses_an_output_its_disk_cannot_hold COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/dam_break_3d.yaml
   --set time.end=100 --set output.every=1e-6 --set time.max_dt=1e-6 -o ${CMAKE_CURRENT_BINARY_DIR}/too_big.h5)
 set_tests_properties(run_refuses_an_output_its_disk_cannot_hold PROPERTIES
-  PASS_REGULAR_EXPRESSION "the run will write at least 357 TB [(]100000001 frames of 54848 particles, and the statistics[)] and its disk has .* free. write fewer frames")
+  PASS_REGULAR_EXPRESSION "the run will write at least 357 TB [(]100000001 frames of 54848 particles, the statistics and two checkpoints[)] and its disk has .* free. write fewer frames")
 add_test(NAME unlock_refuses_a_file_that_is_not_hdf5 COMMAND flotsam unlock ${PROJECT_SOURCE_DIR}/CMakeLists.txt)
 set_tests_properties(unlock_refuses_a_file_that_is_not_hdf5 PROPERTIES PASS_REGULAR_EXPRESSION "cannot open it as an HDF5 file")
 
