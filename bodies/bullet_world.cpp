@@ -37,7 +37,7 @@ class OrderedDynamicsWorld final : public btDiscreteDynamicsWorld {
     const int n = dispatcher->getNumManifolds();
     btPersistentManifold** manifolds = n > 0 ? dispatcher->getInternalManifoldPointer() : nullptr;
     if (n > 0) {
-      std::stable_sort(manifolds, manifolds + n, [](const btPersistentManifold* x, const btPersistentManifold* y) {
+      std::sort(manifolds, manifolds + n, [](const btPersistentManifold* x, const btPersistentManifold* y) {  // no buffer
         return manifold_key(*x) < manifold_key(*y);
       });
       for (int k = 0; k < n; ++k) manifolds[k]->m_index1a = k;  // the dispatcher releases by this index

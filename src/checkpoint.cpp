@@ -34,8 +34,8 @@ std::string file_contents(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-// The files the scene read, by the key that names them
-std::vector<std::pair<std::string, std::string>> scene_files(const Scene& s) {
+// The files the scene read, a line each: the key that names them, the path and its contents' hash
+std::string scene_files(const Scene& s) {
   std::vector<std::pair<std::string, std::string>> files;
   for (const auto* list : {&s.bodies, &s.obstacles})
     for (const auto& b : *list)
@@ -43,7 +43,9 @@ std::vector<std::pair<std::string, std::string>> scene_files(const Scene& s) {
   if (!s.tank.motion.file_path.empty()) files.emplace_back("tank.motion.file", s.tank.motion.file_path);
   for (const auto& v : s.validation)
     if (!v.file_path.empty()) files.emplace_back(fmt::format("validation '{}' reference", v.name), v.file_path);
-  return files;
+  std::string lines;
+  for (const auto& [key, path] : files) lines += fmt::format("{}\t{}\t{:016x}\n", key, path, fnv1a(file_contents(path)));
+  return lines;
 }
 
 // The resolved scene as key -> value: "fluid.spacing" -> "0.01", "bodies[0].density" -> "500"
@@ -65,11 +67,13 @@ void flatten(const YAML::Node& n, const std::string& key, std::map<std::string, 
   }
 }
 
-// keys a resumed run may change: they do not change the path the run takes up to its end
+// keys a resumed run may change (with all below them): they do not change the path the run takes up
+// to its end
+const char* const changeable[] = {"time.end", "output.every", "output.file", "output.checkpoint_every", "health"};
 bool may_change(const std::string& key) {
-  for (const char* k : {"time.end", "output.every", "output.file", "output.checkpoint_every"})
+  for (const char* k : changeable)
     if (key == k || key.rfind(std::string(k) + ".", 0) == 0) return true;
-  return key.rfind("health.", 0) == 0;
+  return false;
 }
 
 void check(bool ok, const std::string& path, const std::string& what) {
@@ -96,10 +100,16 @@ void put_scene(StateArchive& a, const Scene& scene) {
   a.put_text("scene/resolved", to_yaml(scene));
   a.put_text("scene/hash", fmt::format("{:016x}", fnv1a(to_yaml(scene))));  // FNV-1a of the resolved scene
   a.put_text("scene/program_version", FLOTSAM_VERSION);
-  std::string files;
-  for (const auto& [key, path] : scene_files(scene))
-    files += fmt::format("{}\t{}\t{:016x}\n", key, path, fnv1a(file_contents(path)));
-  a.put_text("scene/files", files);
+  a.put_text("scene/files", scene_files(scene));
+}
+
+std::string changeable_keys() {
+  std::string text;
+  const std::size_t n = std::size(changeable);
+  for (std::size_t k = 0; k < n; ++k)
+    text += fmt::format("{}{}{}", k == 0 ? "" : k + 1 < n ? ", " : " and ", changeable[k],
+                        std::string(changeable[k]).find('.') == std::string::npos ? ".*" : "");
+  return text;
 }
 
 std::vector<std::string> scene_changes(const StateArchive& a, const Scene& scene) {
@@ -117,10 +127,7 @@ std::vector<std::string> scene_changes(const StateArchive& a, const Scene& scene
   }
   for (const auto& [key, value] : now)
     if (!may_change(key) && !then.count(key)) changes.push_back(fmt::format("{}: {} now, not in the checkpoint", key, value));
-  std::string files;
-  for (const auto& [key, path] : scene_files(scene))
-    files += fmt::format("{}\t{}\t{:016x}\n", key, path, fnv1a(file_contents(path)));
-  if (files != a.text("scene/files")) {
+  if (const std::string files = scene_files(scene); files != a.text("scene/files")) {
     // the lines that differ: key, path and hash
     std::istringstream was(a.text("scene/files")), is(files);
     std::vector<std::string> x, y;

@@ -22,6 +22,7 @@ void put_scene(StateArchive& a, const Scene& scene);
 // each file it reads whose contents changed. Empty: it can. Keys that do not change the run's path
 // (time.end, output.every, output.file, output.checkpoint_every, health.*) may differ.
 std::vector<std::string> scene_changes(const StateArchive& a, const Scene& scene);
+std::string changeable_keys();  // those keys, as a list in words: "time.end, ..., health.*"
 
 void write_checkpoint(const std::string& path, const StateArchive& a);
 StateArchive read_checkpoint(const std::string& path);  // throws a message naming the file

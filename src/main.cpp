@@ -211,9 +211,8 @@ int run(const Scene& scene, const std::string& out_path, const RunCommand& comma
     if (const auto changes = scene_changes(a, scene); !changes.empty())
       throw std::runtime_error(fmt::format(
           "cannot resume {} from its checkpoint {}: the scene differs from the one the run was started with, in what "
-          "changes its path (only time.end, output.every, output.file, output.checkpoint_every and health.* may "
-          "change):\n  {}",
-          out_path, checkpoint_file, fmt::join(changes, "\n  ")));
+          "changes its path (only {} may change):\n  {}",
+          out_path, checkpoint_file, changeable_keys(), fmt::join(changes, "\n  ")));
     sim.restore(a);
     const auto& r = a.integers("output/rows");
     rows = {static_cast<std::uint64_t>(r.at(0)), static_cast<std::uint64_t>(r.at(1)), static_cast<std::uint64_t>(r.at(2)),
