@@ -18,7 +18,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 def run_once(flotsam, threads, end, spacing, out, sets=()):
     env = dict(os.environ, OMP_NUM_THREADS=str(threads), OMP_WAIT_POLICY="passive")
-    cmd = [flotsam, "run", os.path.join(ROOT, "scenes", "dam_break_3d.yaml"), "-o", out, "--threads", str(threads),
+    cmd = [flotsam, "run", os.path.join(ROOT, "scenes", "dam_break_3d.yaml"), "-o", out, "--overwrite", "--threads", str(threads),
            "--set", f"fluid.spacing={spacing}", "--set", f"time.end={end}", "--set", "output.every=1"]
     for kv in sets:
         cmd += ["--set", kv]

@@ -145,12 +145,22 @@ void write_checkpoint(const std::string& path, const StateArchive& a) {
   const std::string tmp = path + ".tmp";
   H5::Exception::dontPrint();
   try {
-    H5::H5File f(tmp, H5F_ACC_TRUNC);
+    // Every byte checksummed: the latest format's metadata carries checksums, and each record's values
+    // are chunks under HDF5's Fletcher-32 filter, which HDF5 checks on every read.
+    H5::FileAccPropList fapl;
+    fapl.setLibverBounds(H5F_LIBVER_LATEST, H5F_LIBVER_LATEST);
+    H5::H5File f(tmp, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, fapl);
     H5::LinkCreatPropList groups;
     H5Pset_create_intermediate_group(groups.getId(), 1);
     const auto dataset = [&](const std::string& name, const H5::DataType& type, hsize_t n, const void* data) {
       H5::DataSpace space(1, &n);
-      H5::DataSet ds = f.createDataSet(name, type, space, H5::DSetCreatPropList::DEFAULT, H5::DSetAccPropList::DEFAULT, groups);
+      H5::DSetCreatPropList checksummed;
+      if (n > 0) {
+        const hsize_t chunk = std::min<hsize_t>(n, hsize_t{1} << 20);
+        checksummed.setChunk(1, &chunk);
+        checksummed.setFletcher32();
+      }
+      H5::DataSet ds = f.createDataSet(name, type, space, checksummed, H5::DSetAccPropList::DEFAULT, groups);
       if (n > 0) ds.write(data, type);
     };
     for (const auto& [name, v] : a.all_reals()) dataset("reals/" + name, H5::PredType::NATIVE_DOUBLE, v.size(), v.data());
@@ -183,7 +193,8 @@ StateArchive read_checkpoint(const std::string& path) {
   try {
     H5::H5File f(path, H5F_ACC_RDONLY);
     Visit v;
-    H5Ovisit(f.getId(), H5_INDEX_NAME, H5_ITER_NATIVE, visit_object, &v);
+    if (H5Ovisit(f.getId(), H5_INDEX_NAME, H5_ITER_NATIVE, visit_object, &v) < 0)
+      throw H5::FileIException("H5Ovisit", "its records cannot be listed");
     for (const auto& name : v.datasets) {
       H5::DataSet ds = f.openDataSet(name);
       const hsize_t n = ds.getSpace().getSimpleExtentNpoints();
@@ -204,7 +215,10 @@ StateArchive read_checkpoint(const std::string& path) {
       }
     }
   } catch (const H5::Exception& e) {
-    throw std::runtime_error(fmt::format("checkpoint {}: cannot read it ({})", path, e.getDetailMsg()));
+    // a checksum that does not match (HDF5's metadata or a record's Fletcher-32), or a file cut short
+    throw std::runtime_error(fmt::format("checkpoint {}: it is damaged or not a checkpoint, and nothing was resumed "
+                                         "(HDF5: {}, in {}); resume from an earlier copy, or run the scene again",
+                                         path, e.getDetailMsg(), e.getFuncName()));
   }
   if (!a.has("scene/resolved")) throw std::runtime_error(fmt::format("checkpoint {}: it is not a flotsam checkpoint", path));
   return a;

@@ -12,6 +12,7 @@
 #include <filesystem>
 
 #include "checkpoint.hpp"
+#include "output_claim.hpp"
 #include "scene.hpp"
 #include "simulation.hpp"
 #include "stop_request.hpp"
@@ -232,9 +233,13 @@ int run(const Scene& scene, const std::string& out_path, const RunCommand& comma
   Output out(out_path, attr, scene.output.fields, resuming);
   sim.declare_output(out);
   if (resuming) {
-    out.resume(rows);
+    const Output::Cut cut = out.resume(rows);
     fmt::print("resumed from {} at step {}, t = {:.6g} s; {} frames kept\n", checkpoint_file, sim.steps(), sim.time(),
                out.frames());
+    if (cut.frames > 0 || cut.stats > 0)
+      fmt::print("  cut from {}, written after the checkpoint and to be written again: {} frames (t = {:.6g} to "
+                 "{:.6g} s), {} statistics rows\n",
+                 out_path, cut.frames, cut.first_time, cut.last_time, cut.stats);
   }
   const bool tty = isatty(fileno(stderr));
   auto progress = [&](const RunProgress& r) {
@@ -325,6 +330,10 @@ int main(int argc, char** argv) {
   bool energy_budget = false;
   run_cmd->add_flag("--energy-budget", energy_budget,
                     "print each stage's change of the water's kinetic and potential energy at the end");
+  bool overwrite = false;
+  run_cmd->add_flag("--overwrite", overwrite,
+                    "replace an existing output of an earlier run (and remove its checkpoint); a file that is not a "
+                    "flotsam output is never replaced");
   std::string resume_path;
   run_cmd->add_option("--resume", resume_path,
                       "go on with this run's output from its last checkpoint (RUN.checkpoint.h5 beside it), "
@@ -346,6 +355,7 @@ int main(int argc, char** argv) {
 
   try {
     if (unlock_cmd->parsed()) {
+      const OutputLock lock(unlock_path);  // a live run's file must keep its writer's mark
       unlock_output(unlock_path);
       fmt::print("{}: unlocked\n", unlock_path);
       return 0;
@@ -373,6 +383,10 @@ int main(int argc, char** argv) {
       out_path = resume_path;
     }
     if (out_path.empty()) out_path = scene.output.file;
+    if (!resume_path.empty() && overwrite) throw std::runtime_error("--resume goes on with a run's output; --overwrite replaces it: give one");
+    check_output_path(out_path);
+    const OutputLock lock(out_path);  // held to the end: the output, its checkpoint and sidecar are this run's
+    if (resume_path.empty()) claim_new_output(out_path, overwrite);
     install_stop_handlers();
     const RunCommand command{scene_path, sets, energy_budget, !resume_path.empty()};
     return with_dimension(scene.dimension, [&]<int Dim>() { return run<Dim>(scene, out_path, command); });

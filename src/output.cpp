@@ -351,8 +351,20 @@ Output::Rows Output::rows() const {
   return {frame_times_.size(), frame_rows_, impl_->stat_rows, impl_->probe_rows, impl_->body_rows};
 }
 
-void Output::resume(const Rows& rows) {
+Output::Cut Output::resume(const Rows& rows) {
+  Cut cut_out;
   guarded([&] {
+    const auto length = [](H5::DataSet& ds) {
+      hsize_t dims[2] = {0, 0};
+      ds.getSpace().getSimpleExtentDims(dims);
+      return dims[0];
+    };
+    if (const hsize_t held = length(impl_->frame_time); held > rows.frames) {
+      std::vector<double> t(held);
+      impl_->frame_time.read(t.data(), H5::PredType::NATIVE_DOUBLE);
+      cut_out.frames = held - rows.frames, cut_out.first_time = t[rows.frames], cut_out.last_time = t.back();
+    }
+    if (const hsize_t held = length(impl_->stats[0]); held > rows.stats) cut_out.stats = held - rows.stats;
     const auto cut = [&](H5::DataSet& ds, hsize_t n) {
       if (ds.getId() <= 0) return;  // not in this run's file
       H5::DataSpace space = ds.getSpace();
@@ -388,6 +400,7 @@ void Output::resume(const Rows& rows) {
     impl_->file.flush(H5F_SCOPE_GLOBAL);
     write_xdmf();
   });
+  return cut_out;
 }
 
 void Output::flush() {

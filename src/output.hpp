@@ -91,7 +91,13 @@ class Output {
   Rows rows() const;
   // After the declarations of a reopened file: every dataset cut back to `rows` (the validation's
   // series, written at the end, to none), so that the resumed run appends where the checkpoint was.
-  void resume(const Rows& rows);
+  // Returns what was cut: the frames and statistics rows written after the checkpoint, which the
+  // resumed run writes again.
+  struct Cut {
+    std::uint64_t frames = 0, stats = 0;
+    double first_time = 0, last_time = 0;  // of the frames cut
+  };
+  Cut resume(const Rows& rows);
   std::size_t frames() const { return frame_times_.size(); }
   double last_frame_time() const { return frame_times_.empty() ? -1.0 : frame_times_.back(); }
   bool failed() const { return failed_; }  // a write failed (a full disk): the file holds what it held before

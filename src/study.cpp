@@ -214,7 +214,8 @@ int run_study(const Study& study, const std::string& program) {
       r.overrides = combos[next];
       r.output = (fs::path(study.output) / fmt::format("run_{:03d}.h5", next + 1)).string();
       r.log = (fs::path(study.output) / fmt::format("run_{:03d}.log", next + 1)).string();
-      std::vector<std::string> args{program, "run", study.scene, "--threads", std::to_string(study.threads), "-o", r.output};
+      std::vector<std::string> args{program, "run", study.scene, "--threads", std::to_string(study.threads), "-o", r.output,
+                                    "--overwrite"};  // the study's own directory: a study run again replaces its runs
       for (const auto& o : r.overrides) args.insert(args.end(), {"--set", o});
       std::vector<char*> argv;
       for (auto& a : args) argv.push_back(a.data());

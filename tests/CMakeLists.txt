@@ -26,10 +26,10 @@ foreach(study ${study_files})
 endforeach()
 # A finished run whose validation entry is above its tolerance says so and exits with status 4.
 set(failing_release run ${PROJECT_SOURCE_DIR}/scenes/release_2d.yaml --threads 1 --set validation.0.tolerance=0.001)
-add_test(NAME run_reports_a_failed_validation COMMAND flotsam ${failing_release} -o ${CMAKE_CURRENT_BINARY_DIR}/release_failed_1.h5)
+add_test(NAME run_reports_a_failed_validation COMMAND flotsam ${failing_release} -o ${CMAKE_CURRENT_BINARY_DIR}/release_failed_1.h5 --overwrite)
 set_tests_properties(run_reports_a_failed_validation PROPERTIES PASS_REGULAR_EXPRESSION "velocity .* above 0.1 %: FAILED")
 string(REPLACE ";" " " failing_release_args "${failing_release}")
-add_test(NAME run_exits_4_on_a_failed_validation COMMAND sh -c "\"$<TARGET_FILE:flotsam>\" ${failing_release_args} -o ${CMAKE_CURRENT_BINARY_DIR}/release_failed_2.h5 > /dev/null; test $? -eq 4")
+add_test(NAME run_exits_4_on_a_failed_validation COMMAND sh -c "\"$<TARGET_FILE:flotsam>\" ${failing_release_args} -o ${CMAKE_CURRENT_BINARY_DIR}/release_failed_2.h5 --overwrite > /dev/null; test $? -eq 4")
 add_test(NAME check_rejects_bad_scene COMMAND flotsam check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scene.yaml)
 set_tests_properties(check_rejects_bad_scene PROPERTIES WILL_FAIL TRUE)
 add_test(NAME check_names_line_of_bad_key COMMAND flotsam check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scene.yaml)
@@ -40,7 +40,7 @@ set_tests_properties(check_names_line_of_bad_key PROPERTIES
 find_program(PVBATCH pvbatch)
 if(PVBATCH)
   add_test(NAME paraview_run COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/water_entry_2d.yaml
-    -o ${CMAKE_CURRENT_BINARY_DIR}/paraview_check.h5 --set time.end=0.02 --set output.every=0.01)
+    -o ${CMAKE_CURRENT_BINARY_DIR}/paraview_check.h5 --overwrite --set time.end=0.02 --set output.every=0.01)
   set_tests_properties(paraview_run PROPERTIES FIXTURES_SETUP paraview_file)
   add_test(NAME paraview_reads_xdmf COMMAND ${PVBATCH} ${PROJECT_SOURCE_DIR}/tools/check_xdmf_paraview.py
     ${CMAKE_CURRENT_BINARY_DIR}/paraview_check.xdmf)
@@ -81,7 +81,7 @@ endif()
 # ParaView is not installed).
 if(DEBIAN_PYTHON)
   add_test(NAME render_runs COMMAND ${CMAKE_COMMAND} -E env OMP_NUM_THREADS=1 sh -c
-    "$<TARGET_FILE:flotsam> run ${PROJECT_SOURCE_DIR}/scenes/flood_2d.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/render_2d.h5 --set time.end=0.004 --set output.every=0.002 && $<TARGET_FILE:flotsam> run ${PROJECT_SOURCE_DIR}/scenes/flood_3d.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/render_3d.h5 --set fluid.spacing=0.03 --set time.end=0.004 --set output.every=0.002")
+    "$<TARGET_FILE:flotsam> run ${PROJECT_SOURCE_DIR}/scenes/flood_2d.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/render_2d.h5 --overwrite --set time.end=0.004 --set output.every=0.002 && $<TARGET_FILE:flotsam> run ${PROJECT_SOURCE_DIR}/scenes/flood_3d.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/render_3d.h5 --overwrite --set fluid.spacing=0.03 --set time.end=0.004 --set output.every=0.002")
   set_tests_properties(render_runs PROPERTIES FIXTURES_SETUP render_files)
   add_test(NAME render_sequence_2d COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/render_sequence.py
     ${CMAKE_CURRENT_BINARY_DIR}/render_2d.h5 -o ${CMAKE_CURRENT_BINARY_DIR}/render_2d)
@@ -126,7 +126,7 @@ endif()
 # A resume refused: the scene changed in keys that change the run, each named with both values; a run
 # resumed with a later time.end goes on (its end is one of the keys that may change).
 add_test(NAME resume_fixture COMMAND flotsam run ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml --threads 1
-  -o ${CMAKE_CURRENT_BINARY_DIR}/resume_fixture.h5 --set time.end=0.1)
+  -o ${CMAKE_CURRENT_BINARY_DIR}/resume_fixture.h5 --overwrite --set time.end=0.1)
 set_tests_properties(resume_fixture PROPERTIES FIXTURES_SETUP resume_files)
 add_test(NAME resume_refuses_a_changed_scene COMMAND flotsam run ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml
   --resume ${CMAKE_CURRENT_BINARY_DIR}/resume_fixture.h5 --set time.end=0.1 --set fluid.viscosity=2e-6 --set time.max_dt=0.001)
@@ -145,7 +145,7 @@ add_test(NAME run_refuses_a_missing_output_directory COMMAND flotsam run ${PROJE
 set_tests_properties(run_refuses_a_missing_output_directory PROPERTIES
   PASS_REGULAR_EXPRESSION "output /nonexistent_flotsam_dir/run.h5: the directory /nonexistent_flotsam_dir does not exist")
 add_test(NAME run_refuses_an_output_its_disk_cannot_hold COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/dam_break_3d.yaml
-  --set time.end=100 --set output.every=1e-6 --set time.max_dt=1e-6 -o ${CMAKE_CURRENT_BINARY_DIR}/too_big.h5)
+  --set time.end=100 --set output.every=1e-6 --set time.max_dt=1e-6 -o ${CMAKE_CURRENT_BINARY_DIR}/too_big.h5 --overwrite)
 set_tests_properties(run_refuses_an_output_its_disk_cannot_hold PROPERTIES
   PASS_REGULAR_EXPRESSION "the run will write at least 357 TB [(]100000001 frames of 54848 particles, the statistics and two checkpoints[)] and its disk has .* free. write fewer frames")
 add_test(NAME unlock_refuses_a_file_that_is_not_hdf5 COMMAND flotsam unlock ${PROJECT_SOURCE_DIR}/CMakeLists.txt)
@@ -155,9 +155,20 @@ set_tests_properties(unlock_refuses_a_file_that_is_not_hdf5 PROPERTIES PASS_REGU
 # strong coupling. Under the sanitize preset it is the scene with bodies that AddressSanitizer and
 # UndefinedBehaviorSanitizer watch from end to end (docs/reliability.md).
 add_test(NAME short_run_with_bodies_and_contacts COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/flood_2d.yaml
-  --set time.end=0.03 --set output.every=0.01 -o ${CMAKE_CURRENT_BINARY_DIR}/short_flood.h5)
+  --set time.end=0.03 --set output.every=0.01 -o ${CMAKE_CURRENT_BINARY_DIR}/short_flood.h5 --overwrite)
 set_tests_properties(short_run_with_bodies_and_contacts PROPERTIES PASS_REGULAR_EXPRESSION "summary: [0-9]+ steps to t = 0.03 s")
 add_test(NAME resume_goes_on_to_a_later_end COMMAND flotsam run ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml
   --threads 1 --resume ${CMAKE_CURRENT_BINARY_DIR}/resume_fixture.h5 --set time.end=0.15)
 set_tests_properties(resume_goes_on_to_a_later_end PROPERTIES FIXTURES_REQUIRED resume_files
   PASS_REGULAR_EXPRESSION "resumed from .*resume_fixture.checkpoint.h5 at step [0-9]+, t = 0.09[0-9]* s.*summary: [0-9]+ steps to t = 0.15 s")
+
+# The guards against lost or silently wrong data (tests/cli_guards.py, docs/reliability.md): an output owned
+# by one process (a second run, a resume or an unlock of a live run refused, naming its process), no file
+# replaced that flotsam did not write and an earlier output only with --overwrite, a damaged checkpoint
+# refused before the output is touched.
+if(DEBIAN_PYTHON)
+  foreach(guard OutputReplacement OutputOwnership DamagedCheckpoint)
+    add_test(NAME guards_${guard} COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli_guards.py
+      --program $<TARGET_FILE:flotsam> ${guard})
+  endforeach()
+endif()

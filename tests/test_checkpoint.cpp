@@ -87,3 +87,43 @@ water:
   CHECK_THAT(table[0], Catch::Contains("the tank.motion.file file") && Catch::Contains("angle.csv is not the one the run read"));
   std::filesystem::remove_all(dir);
 }
+
+// One flipped bit anywhere in a checkpoint is either refused as damage or falls where the file holds
+// nothing (free space); it never reads back as other values (HDF5's metadata checksums and each record's
+// Fletcher-32).
+TEST_CASE("a checkpoint with one flipped bit is refused or reads back unchanged", "[checkpoint]") {
+  const auto dir = fresh_directory("checkpoint_damage");
+  const std::string path = (dir / "run.checkpoint.h5").string(), damaged = (dir / "damaged.checkpoint.h5").string();
+  StateArchive a;
+  std::vector<double> position(3000);
+  for (std::size_t i = 0; i < position.size(); ++i) position[i] = 0.001 * static_cast<double>(i) + 1.0 / 7;
+  a.put("particles/position", position);
+  a.put_integers("output/rows", std::vector<std::int64_t>{12, 24000, 300, 300, 300});
+  a.put_text("scene/resolved", "name: x\nfluid: { spacing: 0.01 }\n");
+  write_checkpoint(path, a);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  REQUIRE(bytes.size() > position.size() * sizeof(double));
+  int refused = 0, unchanged = 0;
+  std::vector<std::string> silently_other;
+  for (std::size_t at = 0; at < bytes.size(); at += 13) {  // every 13th byte: each region of the file
+    std::string copy = bytes;
+    copy[at] = static_cast<char>(copy[at] ^ (1 << (at % 8)));
+    std::ofstream(damaged, std::ios::binary | std::ios::trunc).write(copy.data(), static_cast<std::streamsize>(copy.size()));
+    try {
+      const StateArchive b = read_checkpoint(damaged);
+      if (b.all_reals() == a.all_reals() && b.all_integers() == a.all_integers() && b.all_texts() == a.all_texts()) ++unchanged;
+      else silently_other.push_back(std::to_string(at));
+    } catch (const std::runtime_error& e) {
+      CHECK_THAT(e.what(), Catch::Contains("it is damaged or not a checkpoint, and nothing was resumed"));
+      ++refused;
+    }
+  }
+  INFO("bytes " << bytes.size() << ", refused " << refused << ", unchanged " << unchanged);
+  CHECK(silently_other.empty());
+  CHECK(refused > 0.9 * position.size() * sizeof(double) / 13);  // at least every flip in the positions' bytes
+  std::filesystem::remove_all(dir);
+}

@@ -29,7 +29,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def run(flotsam, scene, coupling, out, threads, sets):
-    cmd = [flotsam, "run", scene, "-o", out, "--set", f"coupling={coupling}"]
+    cmd = [flotsam, "run", scene, "-o", out, "--overwrite", "--set", f"coupling={coupling}"]
     if threads:
         cmd += ["--threads", str(threads)]
     for s in sets:

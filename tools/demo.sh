@@ -9,5 +9,5 @@ cmake --preset release >/dev/null
 cmake --build --preset release
 mkdir -p out
 export OMP_WAIT_POLICY=passive
-./build/src/flotsam run scenes/flood_2d.yaml -o out/flood-2d.h5
+./build/src/flotsam run scenes/flood_2d.yaml -o out/flood-2d.h5 --overwrite
 /usr/bin/python3 tools/render_frame.py out/flood-2d.h5 --times 0.5 0.75 1.0 --color speed --vmax 3 --top 0.7 -o out/flood-2d.png

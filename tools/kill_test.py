@@ -73,7 +73,7 @@ def main():
                     os.remove(stale)
             env = dict(os.environ, OMP_WAIT_POLICY="passive")
             end = ["--set", f"time.end={a.end}"] if a.end else []
-            p = subprocess.Popen([a.program, "run", a.scene, "--threads", "1", "-o", out,
+            p = subprocess.Popen([a.program, "run", a.scene, "--threads", "1", "-o", out, "--overwrite",
                                   "--set", f"output.every={a.every}"] + end,
                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
             # the clock starts when the run has made its file (building a scene takes longer on a busy machine)

@@ -79,7 +79,7 @@ def main():
     with tempfile.TemporaryDirectory(prefix="flotsam_resume_") as tmp:
         ref = os.path.join(tmp, "uninterrupted.h5")
         t0 = time.monotonic()
-        r = run(base + ["-o", ref], env)
+        r = run(base + ["-o", ref, "--overwrite"], env)
         duration = time.monotonic() - t0
         # 4: a validation entry failed (a shortened run's window), which the resumed run must say too
         if r.returncode not in (0, 4):
@@ -90,7 +90,7 @@ def main():
         noise = {}
         if a.threads > 1:  # what a second uninterrupted run differs by
             second = os.path.join(tmp, "second.h5")
-            run(base + ["-o", second], env)
+            run(base + ["-o", second, "--overwrite"], env)
             noise = differences(reference, datasets(second))
         scale = {n: float(np.nanmax(np.abs(v))) if v.dtype.kind in "fiu" and v.size else 0.0 for n, v in reference.items()}
         print(f"uninterrupted: {duration:.2f} s; {len(reference)} datasets"
@@ -102,7 +102,7 @@ def main():
             for stale in (out, checkpoint):
                 if os.path.exists(stale):
                     os.remove(stale)
-            p = subprocess.Popen(base + ["-o", out], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
+            p = subprocess.Popen(base + ["-o", out, "--overwrite"], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
             started = time.monotonic()
             while not os.path.exists(checkpoint) and p.poll() is None and time.monotonic() < started + 120:
                 time.sleep(0.005)

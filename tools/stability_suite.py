@@ -90,7 +90,7 @@ def cause_of(message):
 
 def run_one(program, out_dir, timeout, k, case, scene, model, coupling, overrides):
     h5 = os.path.join(out_dir, f"run-{k:03d}.h5")
-    cmd = [program, "run", os.path.join(SCENES, scene), "--threads", "1", "-o", h5]
+    cmd = [program, "run", os.path.join(SCENES, scene), "--threads", "1", "-o", h5, "--overwrite"]
     for o in overrides:
         cmd += ["--set", o]
     env = dict(os.environ, OMP_WAIT_POLICY="passive", HDF5_USE_FILE_LOCKING="FALSE")
