@@ -25,6 +25,7 @@ struct Context {
 inline std::string location(const Context& c, const YAML::Node& n, const std::string& path) {
   for (const auto& o : c.overridden)
     if (path == o || path.starts_with(o + ".") || path.starts_with(o + "[")) return "--set " + o;
+  if (!n.IsDefined()) return c.file;  // a key the file does not give
   const YAML::Mark m = n.Mark();
   if (m.line < 0) return c.file;
   return fmt::format("{}:{}:{}", c.file, m.line + 1, m.column + 1);

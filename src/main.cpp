@@ -13,6 +13,7 @@
 
 #include "checkpoint.hpp"
 #include "output_claim.hpp"
+#include "run_size.hpp"
 #include "scene.hpp"
 #include "simulation.hpp"
 #include "stop_request.hpp"
@@ -56,6 +57,13 @@ void print_plan(const Simulation<Dim>& sim) {
   for (const auto& s : sim.stages()) fmt::print("  {:<28} {}\n", s.name, s.what);
 }
 
+// The estimate, before anything large is built (run_size.hpp)
+void print_size(const RunSize& r) {
+  fmt::print("size (estimated before building): about {:.0f} water, {:.0f} wall and {:.0f} body particles; peak memory "
+             "about {}; the output at least {}\n",
+             r.water, r.wall, r.body, format_bytes(r.memory), format_bytes(r.output));
+}
+
 std::string clock_text(double s) {
   if (!std::isfinite(s) || s < 0) return "--:--:--";
   const long t = static_cast<long>(s + 0.5);
@@ -80,39 +88,14 @@ bool print_validation(const std::vector<ValidationResult>& results, double wall)
   return failed;
 }
 
-// How many frames a run writes at the least: one at t = 0, then one per output.every, but no more than
-// one a step, and it takes a step at most time.max_dt long.
-double least_frames(const Scene& s) {
-  return std::floor(std::min(s.time.end / s.output.every, s.time.end / s.time.max_dt)) + 1;
-}
-
-// What a run writes at the least: its frames and a statistics, body and probe row for each step
-// (statistics: the six doubles every model writes; a body: time and its 22 columns; a probe: time and
-// a scalar), and its checkpoint.
-template <int Dim>
-double least_output_bytes(const Simulation<Dim>& sim) {
-  const Scene& s = sim.scene();
-  double per_particle = 0;
-  for (const auto& f : s.output.fields)
-    per_particle += f == "position" || f == "velocity" ? 8.0 * Dim : f == "kind" ? 1.0 : 8.0;
-  if (sim.bodies()) per_particle += 4;  // the body index
-  const double frames = least_frames(s);
-  const double steps = std::floor(s.time.end / s.time.max_dt);
-  const double bodies = sim.bodies() ? static_cast<double>(s.bodies.size()) : 0.0;
-  const double per_step = 8.0 * 6 + bodies * 8.0 * 23 + 8.0 * 2 * static_cast<double>(s.probes.size());
-  // a checkpoint (one at least, where a signal stops the run), and its next one beside it as it is written:
-  // per particle 7 Dim + 3 doubles and 4 integers of 8 bytes (Particles::save, the neighbour list's)
-  const double checkpoint = 2 * 8.0 * (7 * Dim + 7) * static_cast<double>(sim.particles().size());
-  return frames * per_particle * static_cast<double>(sim.particles().size()) + steps * per_step + checkpoint;
-}
-
 // Before the run: the output can be made, and its disk has room for what the run will write at the least.
 template <int Dim>
 void check_output_room(const Simulation<Dim>& sim, const std::string& out_path) {
   check_output_path(out_path);
   std::error_code ec;
   const auto space = std::filesystem::space(std::filesystem::absolute(out_path).parent_path(), ec);
-  const double need = least_output_bytes(sim);
+  const double need = least_output_bytes(sim.scene(), static_cast<double>(sim.particles().size()),
+                                         sim.bodies() ? sim.scene().bodies.size() : 0);
   if (!ec && need > static_cast<double>(space.available))
     throw std::runtime_error(fmt::format(
         "output {}: the run will write at least {} ({:.0f} frames of {} particles, the statistics and two checkpoints) and its disk has "
@@ -326,7 +309,8 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = app.add_subcommand("run", "run a scene");
   add_common(run_cmd);
   run_cmd->add_option("-o,--output", out_path, "output HDF5 file (default: the scene's output.file)");
-  run_cmd->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)");
+  run_cmd->add_option("--threads", threads, "OpenMP threads (default: OMP_NUM_THREADS or all cores)")
+      ->check(CLI::Range(1, 4096).description("a whole number from 1"));
   bool energy_budget = false;
   run_cmd->add_flag("--energy-budget", energy_budget,
                     "print each stage's change of the water's kinetic and potential energy at the end");
@@ -352,6 +336,9 @@ int main(int argc, char** argv) {
   unlock_cmd->add_option("file", unlock_path, "the run's HDF5 file")->required()->check(CLI::ExistingFile);
   CLI11_PARSE(app, argc, argv);
   if (threads > 0) omp_set_num_threads(threads);
+  if (threads > omp_get_num_procs())  // more threads than cores share them, and every loop waits for the slowest
+    fmt::print(stderr, "flotsam: warning: --threads {} is more than the {} cores this process may use; the run will be "
+                       "slower than with {}\n", threads, omp_get_num_procs(), omp_get_num_procs());
 
   try {
     if (unlock_cmd->parsed()) {
@@ -368,8 +355,16 @@ int main(int argc, char** argv) {
       return 0;
     }
     const Scene scene = load_scene(scene_path, sets);
+    const RunSize size = estimate_run_size(scene);
     if (check_cmd->parsed()) {
       fmt::print("# {}: valid\n{}", scene_path, to_yaml(scene));
+      print_size(size);
+      try {
+        require_memory(scene, size, available_memory());
+      } catch (const SceneError& e) {
+        fmt::print(stderr, "flotsam: warning: {}\n  `flotsam run` refuses it on this machine; the scene is not built here\n", e.what());
+        return 0;
+      }
       with_dimension(scene.dimension, [&]<int Dim>() {
         Simulation<Dim> sim(scene);
         print_plan(sim);
@@ -387,6 +382,7 @@ int main(int argc, char** argv) {
     check_output_path(out_path);
     const OutputLock lock(out_path);  // held to the end: the output, its checkpoint and sidecar are this run's
     if (resume_path.empty()) claim_new_output(out_path, overwrite);
+    require_memory(scene, size, available_memory());
     install_stop_handlers();
     const RunCommand command{scene_path, sets, energy_budget, !resume_path.empty()};
     return with_dimension(scene.dimension, [&]<int Dim>() { return run<Dim>(scene, out_path, command); });

@@ -572,6 +572,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
   s.fluid.density = number(fluid, "density", "the water density (kg/m^3)", positive, 1000.0);
   s.fluid.viscosity = number(fluid, "viscosity", "the kinematic viscosity (m^2/s)", non_negative, 1e-6);
   s.fluid.spacing = number(fluid, "spacing", "the particle spacing (m)", positive);
+  s.where["fluid.spacing"] = location(c, fluid.node()["spacing"], "fluid.spacing");
   s.fluid.smoothing_ratio = number(fluid, "smoothing_ratio", "h / spacing", {1.0, 2.0}, 1.3);
   s.fluid.kernel = choice(fluid, "kernel", {"cubic_spline", "wendland_c2"}, "cubic_spline");
   s.fluid.free_surface_threshold =
@@ -611,6 +612,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
 
   s.gravity = vector(top, "gravity", dim, "the gravity vector (m/s^2)",
                      dim == 2 ? std::vector<double>{0, -9.81} : std::vector<double>{0, 0, -9.81});
+  s.where["gravity"] = location(c, top.node()["gravity"], "gravity");
 
   // time
   if (!top.has("time")) top.missing("time", "a mapping with end, ...");
@@ -642,6 +644,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
   // water
   if (!top.has("water")) top.missing("water", "a list of boxes");
   const YAML::Node water = top["water"];
+  s.where["water"] = location(c, water, "water");
   if (!water.IsSequence())
     fail(c, water, "water", "expected a list of regions, e.g. - box: {min: [...], max: [...]}, got " + show(water));
   // A tank that a table starts away from its rest pose holds the water that the boxes give in the world
@@ -766,6 +769,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
              "fluid.model: isph (under wcsph use bullet or bullet-explicit)");
       require_shape_in_tank(c, m, p, s, b);
       m.finish();
+      s.where[p] = location(c, m.node()["position"], p + ".position");
       s.bodies.push_back(b);
     }
   } else {
@@ -798,6 +802,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
       b.coupling = "obstacle";
       require_shape_in_tank(c, m, p, s, b);
       m.finish();
+      s.where[p] = location(c, m.node()["position"], p + ".position");
       s.obstacles.push_back(b);
     }
   } else {

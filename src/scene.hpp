@@ -2,6 +2,7 @@
 // vectors hold `dimension` components. SI units throughout.
 #pragma once
 #include <array>
+#include <map>
 #include <stdexcept>
 #include <memory>
 #include <string>
@@ -109,6 +110,13 @@ struct ValidationSpec {
 
 struct Scene {
   std::string file;  // where it was read from
+  // "file:line:column" (or "--set key") of the keys that checks after loading point at: fluid.spacing,
+  // gravity, water, bodies[i], obstacles[i] (their position)
+  std::map<std::string, std::string> where;
+  std::string at(const std::string& key) const {
+    const auto it = where.find(key);
+    return it == where.end() ? file : it->second;
+  }
   std::string name;
   int dimension = 2;
 

@@ -4,7 +4,7 @@ add_executable(flotsam_tests main.cpp test_operators.cpp test_neighbours.cpp tes
   test_scene_errors.cpp test_hydrostatic.cpp test_dam_break.cpp test_output.cpp test_wcsph.cpp test_buchner.cpp test_bodies.cpp
   test_meshes.cpp test_damping.cpp test_eddy_viscosity.cpp test_passive_solid.cpp test_tank_motion.cpp test_joints.cpp
   test_absorber.cpp test_obstacles.cpp test_symmetric_product.cpp test_quasi_newton.cpp
-  test_coarse_cholesky.cpp test_validation.cpp test_study.cpp test_health.cpp test_checkpoint.cpp)
+  test_coarse_cholesky.cpp test_validation.cpp test_study.cpp test_health.cpp test_checkpoint.cpp test_run_size.cpp)
 target_compile_definitions(flotsam_tests PRIVATE FLOTSAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FLOTSAM_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
   FLOTSAM_PROGRAM="$<TARGET_FILE:flotsam>")
 add_dependencies(flotsam_tests flotsam)  # the study tests run the program itself
@@ -172,3 +172,24 @@ if(DEBIAN_PYTHON)
       --program $<TARGET_FILE:flotsam> ${guard})
   endforeach()
 endif()
+
+# Sized before it starts (src/run_size.hpp): `check` prints the particle counts and the estimates before
+# building; a scene whose estimate exceeds the machine's memory is refused by `run` with the figure, the
+# key and a spacing that fits, and `check` says so without building it. --threads is checked.
+add_test(NAME check_prints_the_size_first COMMAND flotsam check ${PROJECT_SOURCE_DIR}/scenes/dam_break_3d.yaml)
+set_tests_properties(check_prints_the_size_first PROPERTIES PASS_REGULAR_EXPRESSION
+  "size \\(estimated before building\\): about 8000 water, 46848 wall and 0 body particles; peak memory about [0-9.]+ MB; the output at least [0-9.]+ MB\nparticles: 8000 water, 46848 wall")
+add_test(NAME run_refuses_a_scene_larger_than_memory COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/dam_break_3d.yaml
+  --set fluid.spacing=1e-5 -o ${CMAKE_CURRENT_BINARY_DIR}/too_large.h5)
+set_tests_properties(run_refuses_a_scene_larger_than_memory PROPERTIES PASS_REGULAR_EXPRESSION
+  "--set fluid.spacing: fluid.spacing: at 1e-05 m the run needs about [0-9.e+]+ GB of memory \\([0-9.e+]+ million particles at about 3300 bytes each\\) and this machine has [0-9.]+ GB available; a spacing of 0.00[0-9]+ m or more would fit")
+add_test(NAME check_does_not_build_a_scene_larger_than_memory COMMAND flotsam check ${PROJECT_SOURCE_DIR}/scenes/dam_break_3d.yaml
+  --set fluid.spacing=1e-5)
+set_tests_properties(check_does_not_build_a_scene_larger_than_memory PROPERTIES TIMEOUT 10 PASS_REGULAR_EXPRESSION
+  "warning: .*this machine has .* available.*\n  `flotsam run` refuses it on this machine; the scene is not built here")
+add_test(NAME run_refuses_zero_threads COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.yaml --threads 0)
+set_tests_properties(run_refuses_zero_threads PROPERTIES PASS_REGULAR_EXPRESSION "--threads: Value 0 not in range 1 to 4096")
+add_test(NAME run_warns_of_more_threads_than_cores COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.yaml
+  --threads 999 --set time.end=0.002 -o ${CMAKE_CURRENT_BINARY_DIR}/many_threads.h5 --overwrite)
+set_tests_properties(run_warns_of_more_threads_than_cores PROPERTIES PASS_REGULAR_EXPRESSION
+  "warning: --threads 999 is more than the [0-9]+ cores this process may use")
