@@ -150,26 +150,33 @@ Vec3 point_acceleration(const RigidBody<Dim>& b, const Vec3& r) {
 }  // namespace
 
 template <int Dim>
+std::pair<Vec3, Vec3> tank_wall_slab(int d, int side, const Vec<Dim>& origin, const Vec<Dim>& size, double depth, double dx) {
+  Vec3 half = Vec3::Zero(), centre = Vec3::Zero();
+  const double thick = std::max(0.5 * size.maxCoeff(), 10 * dx);
+  for (int e = 0; e < 3; ++e) {
+    const double lo = e < Dim ? origin[e] : -0.5 * depth, len = e < Dim ? size[e] : depth;
+    half[e] = 0.5 * len + thick;  // overlapping at the corners
+    centre[e] = lo + 0.5 * len;
+  }
+  half[d] = 0.5 * thick;
+  centre[d] = side == 0 ? origin[d] - 0.5 * thick : origin[d] + size[d] + 0.5 * thick;
+  return {centre, half};
+}
+template std::pair<Vec3, Vec3> tank_wall_slab<2>(int, int, const Vec<2>&, const Vec<2>&, double, double);
+template std::pair<Vec3, Vec3> tank_wall_slab<3>(int, int, const Vec<3>&, const Vec<3>&, double, double);
+
+template <int Dim>
 RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const Vec<Dim>& gravity, double depth,
                               double dx, const Vec<Dim>& origin, const Vec<Dim>& size, const std::vector<bool>& walls,
                               bool moving_tank)
     : gravity_(to3<Dim>(gravity)), depth_(depth), dx_(dx) {
   const bool bullet = std::any_of(inputs.begin(), inputs.end(), [](const auto& in) { return in.coupling != "koshizuka-oka"; });
   if (bullet) world_ = std::make_unique<BulletWorld>(gravity_, Dim == 2, 0.01 * dx);
-  // Tank walls as static slabs outside the water's faces, from the same scene geometry as the wall particles.
   const double margin = 0.1 * dx;
   for (int d = 0; d < Dim && world_; ++d)
     for (int side = 0; side < 2; ++side) {
       if (!walls[2 * d + side]) continue;
-      Vec3 half = Vec3::Zero(), centre = Vec3::Zero();
-      const double thick = std::max(0.5 * size.maxCoeff(), 10 * dx);
-      for (int e = 0; e < 3; ++e) {
-        const double lo = e < Dim ? origin[e] : -0.5 * depth, len = e < Dim ? size[e] : depth;
-        half[e] = 0.5 * len + thick;  // overlapping at the corners
-        centre[e] = lo + 0.5 * len;
-      }
-      half[d] = 0.5 * thick;
-      centre[d] = side == 0 ? origin[d] - 0.5 * thick : origin[d] + size[d] + 0.5 * thick;
+      const auto [centre, half] = tank_wall_slab<Dim>(d, side, origin, size, depth, dx);
       // A contact's friction and restitution are the products of both sides' (Bullet's rule): the walls
       // carry 1 and 1, so that a body's own values apply against them.
       tank_walls_.emplace_back(world_->add_static_box(centre, half, 1.0, 1.0, moving_tank), centre);

@@ -45,6 +45,11 @@ struct RigidBodyInput {
   bool obstacle = false;
 };
 
+// A tank wall as Bullet's static slab outside the water's face: low (side 0) or high end of axis d, from
+// the same geometry as the wall particles. Centre and half lengths (2D: over the depth along z).
+template <int Dim>
+std::pair<Vec3, Vec3> tank_wall_slab(int d, int side, const Vec<Dim>& origin, const Vec<Dim>& size, double depth, double dx);
+
 template <int Dim>
 struct RigidBody {
   RigidBodyInput input;

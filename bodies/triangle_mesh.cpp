@@ -292,4 +292,34 @@ double TriangleMesh::signed_distance(const Vector3d& q, Vector3d* outward) const
   return inside ? -d : d;
 }
 
+double TriangleMesh::winding_number(const Vector3d& q) const {
+  double solid = 0;
+  for (const auto& t : triangles) {  // solid angle of each triangle seen from q (Van Oosterom & Strackee 1983)
+    const Vector3d a = vertices[t[0]] - q, b = vertices[t[1]] - q, c = vertices[t[2]] - q;
+    const double la = a.norm(), lb = b.norm(), lc = c.norm();
+    solid += 2 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+  }
+  return solid / (4 * std::numbers::pi);
+}
+
+bool TriangleMesh::overlapping_shells(Vector3d& where, std::size_t samples) const {
+  Vector3d lo, hi;
+  bounds(lo, hi);
+  where = lo;
+  const double nudge = 1e-6 * (hi - lo).norm();
+  const std::size_t stride = std::max<std::size_t>(1, triangles.size() / samples);
+  for (std::size_t k = 0; k < triangles.size(); k += stride) {
+    const auto& t = triangles[k];
+    const Vector3d A = vertices[t[0]], B = vertices[t[1]], C = vertices[t[2]];
+    const Vector3d n = (B - A).cross(C - A);
+    if (n.norm() == 0) continue;
+    const Vector3d q = (A + B + C) / 3 - nudge * n.normalized();  // just inside this face's shell
+    if (winding_number(q) > 1.5) {
+      where = q;
+      return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace flotsam

@@ -43,6 +43,13 @@ struct TriangleMesh {
   // normal of the nearest surface point. O(triangles) per call: meant for set-up, not the time step.
   double signed_distance(const Eigen::Vector3d& q, Eigen::Vector3d* outward = nullptr) const;
 
+  // The generalised winding number at q: 1 inside a closed shell, 0 outside, 2 where two shells overlap.
+  double winding_number(const Eigen::Vector3d& q) const;
+  // A point just inside a face that lies inside another shell of the mesh as well (so that its volume
+  // counts that part twice), if one is found among up to `samples` faces; else the mesh's bounds' low corner
+  // with found = false.
+  bool overlapping_shells(Eigen::Vector3d& where, std::size_t samples = 2000) const;
+
   // Checks closedness and orientation and turns an inside-out mesh outward; `what` names it in errors.
   void check_closed(const std::string& what);
 };

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "body_inputs.hpp"
 #include "checkpoint.hpp"
 #include "output_claim.hpp"
 #include "run_size.hpp"
@@ -355,6 +356,11 @@ int main(int argc, char** argv) {
       return 0;
     }
     const Scene scene = load_scene(scene_path, sets);
+    for (const auto& w : scene.warnings) fmt::print(stderr, "flotsam: warning: {}\n", w);
+    with_dimension(scene.dimension, [&]<int Dim>() {
+      require_no_overlaps<Dim>(scene);
+      return 0;
+    });
     const RunSize size = estimate_run_size(scene);
     if (check_cmd->parsed()) {
       fmt::print("# {}: valid\n{}", scene_path, to_yaml(scene));

@@ -8,6 +8,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <numeric>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
@@ -162,7 +163,7 @@ std::string group_name(Map& m, const std::string& group, const Entries& earlier)
 
 // The `shape` of a body or an obstacle (p: its path, e.g. "bodies[2]"): its kind and size, a mesh read and
 // checked, and no thinner than two particle spacings.
-void read_shape(const Context& c, Map& m, const std::string& p, const Scene& s, BodySpec& b) {
+void read_shape(const Context& c, Map& m, const std::string& p, Scene& s, BodySpec& b) {
   const int dim = s.dimension;
   // shape: a mapping with exactly one key, the shape's kind
   if (!m.has("shape")) m.missing("shape", dim == 2 ? "{rectangle: [lx, ly]} or {circle: r}" : "{box: [lx, ly, lz]}, {sphere: r}, {cylinder: {radius: r, length: l}} or {mesh: {file: F}}");
@@ -200,6 +201,12 @@ void read_shape(const Context& c, Map& m, const std::string& p, const Scene& s, 
     try {
       TriangleMesh mesh = TriangleMesh::read(b.mesh_path, b.mesh_scale);
       mesh.check_closed(b.mesh_path);
+      if (Eigen::Vector3d at; mesh.overlapping_shells(at))
+        s.warnings.push_back(fmt::format(
+            "{}: {}.file: {}: two of the mesh's closed shells overlap (near [{:.4g}, {:.4g}, {:.4g}] m in the file's "
+            "frame): its volume, and the mass and inertia taken from it, count their common part twice; join the "
+            "shells into one closed surface",
+            location(c, sm[b.shape]["file"], sp + ".file"), sp, b.mesh_path, at.x(), at.y(), at.z()));
       b.mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
     } catch (const MeshError& e) {
       fail(c, sm[b.shape]["file"], sp + ".file", e.what());
@@ -486,6 +493,31 @@ std::vector<double> read_orientation(const Context& c, Map& m, const std::string
   return q;
 }
 
+// The names a body or an obstacle is meant to start overlapping; checked against the scene's names once
+// all are read (check_overlap_names)
+std::vector<std::string> read_overlaps(const Context& c, Map& m, const std::string& p) {
+  const YAML::Node n = m["overlaps"];
+  if (!m.has("overlaps")) return {};
+  if (!n.IsSequence()) fail(c, n, p + ".overlaps", "expected a list of names (bodies, obstacles or walls), got " + show(n));
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < n.size(); ++k) {
+    if (!n[k].IsScalar()) fail(c, n[k], fmt::format("{}.overlaps[{}]", p, k), "expected a name, got " + show(n[k]));
+    out.push_back(n[k].Scalar());
+  }
+  return out;
+}
+
+void check_overlap_names(const Context& c, const YAML::Node& list, const std::string& group,
+                         const std::vector<BodySpec>& specs, const std::vector<std::string>& names) {
+  for (std::size_t i = 0; i < specs.size(); ++i)
+    for (std::size_t k = 0; k < specs[i].overlaps.size(); ++k) {
+      const std::string& x = specs[i].overlaps[k];
+      if (x != specs[i].name && std::find(names.begin(), names.end(), x) != names.end()) continue;
+      fail(c, list[i]["overlaps"][k], fmt::format("{}[{}].overlaps[{}]", group, i, k),
+           fmt::format("expected the name of another body, an obstacle or a wall, one of: {}; got '{}'", fmt::join(names, ", "), x));
+    }
+}
+
 // A body's or an obstacle's position must lie in the tank; a mesh's places the file's origin, and its
 // centroid is what must lie there.
 void require_shape_in_tank(const Context& c, Map& m, const std::string& p, const Scene& s, const BodySpec& b) {
@@ -613,6 +645,11 @@ Scene parse(const YAML::Node& root, const Context& c) {
   s.gravity = vector(top, "gravity", dim, "the gravity vector (m/s^2)",
                      dim == 2 ? std::vector<double>{0, -9.81} : std::vector<double>{0, 0, -9.81});
   s.where["gravity"] = location(c, top.node()["gravity"], "gravity");
+  if (const double g = std::sqrt(std::inner_product(s.gravity.begin(), s.gravity.end(), s.gravity.begin(), 0.0));
+      g < 9.7 || g > 9.9)  // Earth's is 9.78 to 9.83 m/s^2
+    s.warnings.push_back(fmt::format("{}: gravity: |g| = {:.4g} m/s^2, where Earth's is 9.78 to 9.83 m/s^2{}; ignore this "
+                                     "if it is meant",
+                                     s.where["gravity"], g, g == 0 ? " (the water will not settle)" : ""));
 
   // time
   if (!top.has("time")) top.missing("time", "a mapping with end, ...");
@@ -733,6 +770,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
         m["structure"];
       }
       b.held_until = number(m, "held_until", "the time a stop holds the body where it starts (s)", non_negative, 0.0);
+      b.overlaps = read_overlaps(c, m, p);
       const bool shape_centre = b.shape == "container" || b.structure.mass > 0;
       b.position = vector(m, "position", dim, b.shape == "mesh" ? "the position of the mesh file's origin (m)"
                                               : shape_centre ? "the position of the shape's centre (a container's: the middle of its inner floor) (m)"
@@ -800,6 +838,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
       b.friction = number(m, "friction", "the friction coefficient", non_negative, 1.0);
       b.restitution = number(m, "restitution", "the restitution coefficient", {0.0, 1.0}, 1.0);
       b.coupling = "obstacle";
+      b.overlaps = read_overlaps(c, m, p);
       require_shape_in_tank(c, m, p, s, b);
       m.finish();
       s.where[p] = location(c, m.node()["position"], p + ".position");
@@ -809,6 +848,13 @@ Scene parse(const YAML::Node& root, const Context& c) {
     top["obstacles"];
   }
 
+  {
+    std::vector<std::string> names = s.tank.walls;
+    for (const auto* list : {&s.bodies, &s.obstacles})
+      for (const auto& b : *list) names.push_back(b.name);
+    check_overlap_names(c, top.node()["bodies"], "bodies", s.bodies, names);
+    check_overlap_names(c, top.node()["obstacles"], "obstacles", s.obstacles, names);
+  }
   if (s.water.empty() && s.bodies.empty())
     fail(c, water, "water", "no water and no bodies: the scene has nothing to simulate");
   // water standing in containers: the body is a container
@@ -1163,6 +1209,7 @@ std::string to_yaml(const Scene& s) {
         e << YAML::EndMap;
       }
       if (b.held_until > 0) e << YAML::Key << "held_until" << YAML::Value << b.held_until;
+      if (!b.overlaps.empty()) e << YAML::Key << "overlaps" << YAML::Value << YAML::Flow << b.overlaps;
       e << YAML::Key << "position" << YAML::Value;
       vec(b.position);
       e << YAML::Key << "velocity" << YAML::Value;
@@ -1203,6 +1250,7 @@ std::string to_yaml(const Scene& s) {
       orientation(b);
       e << YAML::Key << "friction" << YAML::Value << b.friction;
       e << YAML::Key << "restitution" << YAML::Value << b.restitution;
+      if (!b.overlaps.empty()) e << YAML::Key << "overlaps" << YAML::Value << YAML::Flow << b.overlaps;
       e << YAML::EndMap;
     }
     e << YAML::EndSeq;

@@ -72,6 +72,8 @@ struct BodySpec {
     std::vector<double> inertia;      // kg m^2: 2D one, 3D three
   } structure;
   double held_until = 0;  // s: a stop holds the body where it starts until then (its water settles)
+  // the bodies, obstacles and walls (by name) this one is meant to start overlapping (src/body_inputs.hpp)
+  std::vector<std::string> overlaps;
   // A hinge to the world (Bullet bodies): the body turns about `axis` through `pivot` only, held by a
   // torsional spring and a viscous damper, torque -stiffness angle - damping angular velocity, the angle
   // about the axis measured from the body at orientation 0.
@@ -113,6 +115,7 @@ struct Scene {
   // "file:line:column" (or "--set key") of the keys that checks after loading point at: fluid.spacing,
   // gravity, water, bodies[i], obstacles[i] (their position)
   std::map<std::string, std::string> where;
+  std::vector<std::string> warnings;  // what the loader found odd but ran (file:line: key: why), printed by check and run
   std::string at(const std::string& key) const {
     const auto it = where.find(key);
     return it == where.end() ? file : it->second;

@@ -1,5 +1,7 @@
 #include "simulation.hpp"
 
+#include "body_inputs.hpp"
+
 #include "stop_request.hpp"
 
 #include <fmt/format.h>
@@ -98,34 +100,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
   }
   add_tank_walls(particles_, tank, dx);
   if (!scene.bodies.empty() || !scene.obstacles.empty()) {
-    std::vector<RigidBodyInput> inputs;
-    const auto input = [&](const BodySpec& b) {
-      RigidBodyInput in;
-      in.name = b.name, in.shape_name = b.shape, in.coupling = b.coupling, in.size = b.size, in.mesh = b.mesh;
-      in.density = b.density, in.mass = b.mass, in.friction = b.friction, in.restitution = b.restitution;
-      in.position = in.velocity = Vec3::Zero();
-      for (int d = 0; d < Dim; ++d) in.position[d] = b.position[d], in.velocity[d] = b.velocity[d];
-      in.angular_velocity = Vec3(b.angular_velocity[0], b.angular_velocity[1], b.angular_velocity[2]);
-      in.orientation = Quaternion(b.orientation[0], b.orientation[1], b.orientation[2], b.orientation[3]);
-      if (b.joint.kind == "hinge") {
-        in.hinge = true;
-        for (int d = 0; d < Dim; ++d) in.hinge_pivot[d] = b.joint.pivot[d];
-        in.hinge_axis = Vec3(b.joint.axis[0], b.joint.axis[1], b.joint.axis[2]);
-        in.hinge_stiffness = b.joint.stiffness, in.hinge_damping = b.joint.damping;
-      }
-      in.fixed = b.joint.kind == "fixed";
-      if (b.structure.mass > 0) {
-        in.structure_mass = b.structure.mass;
-        for (int d = 0; d < Dim; ++d) in.structure_centre[d] = b.structure.centre[d];
-        if (Dim == 2) in.structure_inertia = Vec3(0, 0, b.structure.inertia[0]);
-        else in.structure_inertia = Vec3(b.structure.inertia[0], b.structure.inertia[1], b.structure.inertia[2]);
-      }
-      in.held_until = b.held_until;
-      in.obstacle = b.coupling == "obstacle";
-      return in;
-    };
-    for (const auto& b : scene.bodies) inputs.push_back(input(b));
-    for (const auto& b : scene.obstacles) inputs.push_back(input(b));  // after the bodies, which keep their indices
+    const std::vector<RigidBodyInput> inputs = rigid_body_inputs<Dim>(scene);
     std::vector<bool> walls(2 * Dim);
     for (int w = 0; w < 2 * Dim; ++w) walls[w] = tank.wall[w];
     bodies_ = std::make_unique<RigidBodies<Dim>>(inputs, g, scene.depth, dx, tank.origin,
@@ -138,6 +113,10 @@ Simulation<Dim>::Simulation(const Scene& scene)
         bodies_->fill_container(particles_, static_cast<std::size_t>(at - scene.bodies.begin()), w.depth, up_);
       }
   }
+  if (!scene.water.empty() && particles_.count(ParticleKind::water) == 0)
+    throw SceneError(fmt::format("{}: water: its regions hold no water particle at spacing {} m (each lies inside a body "
+                                 "or off the tank's lattice); give water: [] for a scene that is meant to have none",
+                                 scene.at("water"), dx));
   if (tank_motion_.moves()) {
     // the walls' rest positions and normals, which the motion moves
     for (std::size_t i = 0; i < particles_.size(); ++i)
