@@ -27,7 +27,11 @@ inline std::string location(const Context& c, const YAML::Node& n, const std::st
     if (path == o || path.starts_with(o + ".") || path.starts_with(o + "[")) return "--set " + o;
   if (!n.IsDefined()) return c.file;  // a key the file does not give
   const YAML::Mark m = n.Mark();
-  if (m.line < 0) return c.file;
+  if (m.line < 0) {  // made by a --set: a mapping on the way to the key it set
+    for (const auto& o : c.overridden)
+      if (o.starts_with(path + ".") || o.starts_with(path + "[")) return "--set " + o;
+    return c.file;
+  }
   return fmt::format("{}:{}:{}", c.file, m.line + 1, m.column + 1);
 }
 
@@ -63,9 +67,17 @@ class Map {
  public:
   Map(const Context& c, const YAML::Node& n, std::string path) : c_(c), n_(n), path_(std::move(path)) {
     if (!n.IsMap()) fail(c, n, path_.empty() ? "scene" : path_, "expected a mapping (key: value), got " + show(n));
-    for (const auto& kv : n)  // the fuzzer's find: a sequence or a mapping as a key
+    std::vector<std::pair<std::string, YAML::Mark>> seen;
+    for (const auto& kv : n) {  // the fuzzer's find: a sequence or a mapping as a key
       if (!kv.first.IsScalar())
         fail(c, kv.first, path_.empty() ? "scene" : path_, "expected a key (a name), got " + show(kv.first));
+      // yaml-cpp keeps both and answers for the first: a second one would be ignored without a word
+      for (const auto& [key, mark] : seen)
+        if (key == kv.first.Scalar())
+          fail(c, kv.first, path_.empty() ? key : path_ + "." + key,
+               fmt::format("given twice in this mapping, first at line {}", mark.line + 1));
+      seen.emplace_back(kv.first.Scalar(), kv.first.Mark());
+    }
   }
   YAML::Node operator[](const std::string& key) {
     allowed_.push_back(key);
@@ -85,6 +97,15 @@ class Map {
       }
     }
     fail(c_, n_, path(key), "required key is missing (" + what + ")");
+  }
+  // Fails at a key that is none of `keys` but a misspelling of one of them (none given: nothing).
+  void misspelt(const std::vector<std::string>& keys) const {
+    for (const auto& kv : n_) {
+      const std::string other = kv.first.as<std::string>();
+      for (const auto& key : keys)
+        if (other != key && edit_distance(other, key) <= 2 && !n_[key].IsDefined())
+          fail(c_, kv.first, path(other), fmt::format("unknown key; did you mean '{}'?", key));
+    }
   }
   void finish() const {
     for (const auto& kv : n_) {

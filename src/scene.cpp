@@ -57,6 +57,7 @@ std::vector<double> rotation_axis(Map& m, int dim, const std::string& what, cons
 // `columns` numbers, time strictly increasing. Errors name the file and line.
 std::vector<std::vector<double>> read_motion_table(const std::string& path, std::size_t columns,
                                                    const std::string& names) {
+  if (std::filesystem::is_directory(path)) throw std::runtime_error(fmt::format("the motion table {} is a directory, not a file", path));
   std::ifstream in(path);
   if (!in) throw std::runtime_error(fmt::format("cannot open the motion table {}", path));
   std::vector<std::vector<double>> rows;
@@ -246,6 +247,7 @@ void read_shape(const Context& c, Map& m, const std::string& p, Scene& s, BodySp
 std::vector<std::array<double, 2>> read_reference_table(const std::string& path, const std::string& time_column,
                                                         const std::string& value_column, double time_scale,
                                                         double value_scale) {
+  if (std::filesystem::is_directory(path)) throw std::runtime_error(fmt::format("the reference table {} is a directory, not a file", path));
   std::ifstream in(path);
   if (!in) throw std::runtime_error(fmt::format("cannot open the reference table {}", path));
   std::vector<std::string> header;
@@ -745,6 +747,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
       b.name = group_name(m, "/bodies", s.bodies);
       read_shape(c, m, p, s, b);
       const bool has_density = m.has("density"), has_mass = m.has("mass");
+      if (!has_density && !has_mass) m.misspelt({"density", "mass"});  // "densty": say so first
       if (has_density == has_mass)
         fail(c, has_mass ? m.node()["mass"] : m.node(), p + (has_mass ? ".mass" : ""),
              "give exactly one of density (kg/m^3) or mass (kg)");
@@ -1043,8 +1046,35 @@ Scene parse(const YAML::Node& root, const Context& c) {
   return s;
 }
 
+// What YAML does not allow and yaml-cpp reports obscurely, or takes silently: bytes that are not text, and
+// tabs in a line's indentation.
+void require_plain_text(const std::string& text, const std::string& file) {
+  // control characters other than tab, line feed and carriage return, or bytes that are not UTF-8
+  for (std::size_t at = 0; at < text.size();) {
+    const auto b = static_cast<unsigned char>(text[at]);
+    const int follow = b < 0x80 ? 0 : (b >> 5) == 0x6 ? 1 : (b >> 4) == 0xe ? 2 : (b >> 3) == 0x1e ? 3 : -1;
+    bool ok = follow >= 0 && !(b < 0x20 && b != '\t' && b != '\n' && b != '\r') && b != 0x7f && at + follow < text.size();
+    for (int k = 1; ok && k <= follow; ++k) ok = (static_cast<unsigned char>(text[at + k]) >> 6) == 0x2;
+    if (!ok)
+      throw SceneError(fmt::format("{}: this is not a text file (byte 0x{:02x} at offset {} is no UTF-8 text): a scene "
+                                   "is YAML text",
+                                   file, b, at));
+    at += static_cast<std::size_t>(follow) + 1;
+  }
+  int line = 1;
+  for (std::size_t at = 0; at < text.size(); ++line) {
+    const std::size_t end = std::min(text.find('\n', at), text.size());
+    const std::size_t content = text.find_first_not_of(" \t", at);
+    const std::size_t tab = text.find('\t', at);
+    if (tab < end && tab < content && content < end && text[content] != '#' && text[content] != '\r')
+      throw SceneError(fmt::format("{}:{}:{}: a tab in the indentation: YAML indents with spaces only", file, line, tab - at + 1));
+    at = end + 1;
+  }
+}
+
 Scene load(const std::string& text, const std::string& file, const std::vector<std::string>& overrides) {
   Context c{file, {}};
+  require_plain_text(text, file);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -1063,6 +1093,7 @@ Scene load(const std::string& text, const std::string& file, const std::vector<s
 }  // namespace
 
 Scene load_scene(const std::string& path, const std::vector<std::string>& overrides) {
+  if (std::filesystem::is_directory(path)) throw SceneError(fmt::format("{}: is a directory, not a scene file", path));
   std::ifstream in(path);
   if (!in) throw SceneError(fmt::format("{}: cannot open the scene file", path));
   std::stringstream ss;

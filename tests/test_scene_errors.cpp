@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "scene.hpp"
 #include "scene_error.hpp"
@@ -173,4 +174,37 @@ TEST_CASE("the fuzzer's findings are refused with file, line and column", "[scen
     }
   }
   CHECK(found >= 1);
+}
+
+// What a careless or hostile file gets: the cause said plainly, with the file, line and key.
+TEST_CASE("directories, binary files, tabs, duplicate keys and misspellings are said plainly", "[scene]") {
+  const auto dir = std::filesystem::temp_directory_path() / ("flotsam_messages_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir / "a_directory");
+  const auto load_error = [](const std::string& path) {
+    try {
+      load_scene(path);
+    } catch (const SceneError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(load_error((dir / "a_directory").string()) == (dir / "a_directory").string() + ": is a directory, not a scene file");
+  const std::string binary = (dir / "binary.yaml").string();
+  std::ofstream(binary, std::ios::binary) << std::string("\x7f" "ELF\x02\x01\x01\x00\x00", 9) << "name: x\n";
+  CHECK(load_error(binary) == binary + ": this is not a text file (byte 0x7f at offset 0 is no UTF-8 text): a scene is YAML text");
+  CHECK_THAT(error_of(std::string(good) + "probes: [\xff\xfe]\n"), Catch::Contains("byte 0xff at offset"));
+  CHECK(error_of("name: t\n") .find("a tab") == std::string::npos);
+  CHECK(error_of(replace(good, "  spacing: 0.01", "\tspacing: 0.01")) == "scene.yaml:5:1: a tab in the indentation: YAML indents with spaces only");
+  CHECK(error_of(replace(good, "name: t", "name: t   \t# a tab after the text is fine")).empty());
+  CHECK(error_of(replace(good, "  spacing: 0.01", "  spacing: 0.01\n  spacing: 0.02")) ==
+        "scene.yaml:6:3: fluid.spacing: given twice in this mapping, first at line 5");
+  CHECK(error_of(std::string(good) + "bodies:\n  - { name: b, shape: { rectangle: [0.1, 0.05] }, densty: 800, position: [0.3, 0.3] }\n") ==
+        "scene.yaml:13:51: bodies[0].densty: unknown key; did you mean 'density'?");
+  CHECK_THAT(error_of(good, {"foo.bar=1"}), Catch::StartsWith("--set foo.bar: foo: unknown key"));
+  // a motion table that is a directory
+  std::ofstream((dir / "scene.yaml").string()) << replace(good, "  size: [0.5, 0.4]",
+                                                         "  size: [0.5, 0.4]\n  motion: { kind: table, quantity: translation, file: a_directory }");
+  CHECK_THAT(load_error((dir / "scene.yaml").string()), Catch::Contains("tank.motion.file: the motion table") &&
+                                                            Catch::Contains("a_directory is a directory, not a file"));
+  std::filesystem::remove_all(dir);
 }
