@@ -267,7 +267,7 @@ void Simulation<Dim>::assemble_isph_stages() {
     // step would turn a small density error into a large velocity. A remainder between one and two
     // steps is split in two; one that exceeds a step by round-off only is taken whole (halving the
     // step at a fixed density error doubles the velocity the density term makes).
-    const double stable = f.stable_time_step(), left = scene_.time.end - time_;
+    const double stable = require_step(f.stable_time_step()), left = scene_.time.end - time_;
     dt_ = left <= stable * (1 + 1e-6) ? left : left < 2 * stable ? 0.5 * left : stable;
   });
   // the projection solves for the end of the step: the walls' velocity and acceleration then
@@ -372,7 +372,7 @@ void Simulation<Dim>::assemble_wcsph_stages() {
   stages_.clear();
   add_stage("neighbour_search", "cell list with Verlet skin; re-sort by cell on rebuild", [&f] { f.neighbour_search(); });
   add_stage("time_step", "seed 001 eq. (16) with the CFL factor; body-force limit", [this, &f] {
-    dt_ = std::min(f.stable_time_step(), scene_.time.end - time_);
+    dt_ = std::min(require_step(f.stable_time_step()), scene_.time.end - time_);
   });
   const std::string extras =
       std::string(scene_.fluid.wcsph.artificial_viscosity > 0 ? " + artificial viscosity" : "") +
@@ -563,6 +563,21 @@ void Simulation<Dim>::sample_probes() {
                                                                  scene_.fluid.spacing);
   }
   if (output_) output_->record_probes(time_, probe_values_);
+}
+
+// A step so short that the run would take more than a billion of them stops it, saying why: its
+// speeds or accelerations are out of bounds, and it would show no progress for hours.
+template <int Dim>
+double Simulation<Dim>::require_step(double stable) const {
+  const double floor = 1e-9 * scene_.time.end;
+  if (stable >= floor) return stable;
+  double fastest = 0;
+  for (const auto& v : particles_.velocity) fastest = std::max(fastest, v.norm());
+  throw std::runtime_error(fmt::format(
+      "at t = {:.6g} s (step {}) the stable time step fell to {:.3g} s, below 1e-9 of the run's length (time.end = "
+      "{:.6g} s): the run would take more than 10^9 steps. The fastest particle moves at {:.3g} m/s and gravity is "
+      "{:.3g} m/s^2: look at the scene's gravity and its bodies' velocities",
+      time_, steps_, stable, scene_.time.end, fastest, to_vec<Dim>(scene_.gravity).norm()));
 }
 
 template <int Dim>
@@ -783,7 +798,7 @@ void Simulation<Dim>::run(Output* output, const std::function<void(const RunProg
   }
   if (start && !validation_.empty()) validation_.sample(time_, particles_, bodies_.get(), probe_values_);
   const double end = until ? std::min(*until, scene_.time.end) : scene_.time.end;
-  double last_report = -1;
+  double last_report = -1, last_flush = wall_;
   try {
     while (time_ < end - 1e-12) {
       if (const int signal = stop_signal(); signal != 0) {  // SIGINT or SIGTERM: between steps
@@ -792,6 +807,10 @@ void Simulation<Dim>::run(Output* output, const std::function<void(const RunProg
       }
       step();
       wall_ = omp_get_wtime() - run_start_;
+      if (output_ && wall_ - last_flush > 5) {  // a slow run's statistics reach the file every few seconds
+        output_->flush();
+        last_flush = wall_;
+      }
       if (progress && wall_ - last_report > 0.5) {
         progress({time_, scene_.time.end, wall_, steps_});
         last_report = wall_;

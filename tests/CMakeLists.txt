@@ -167,7 +167,7 @@ set_tests_properties(resume_goes_on_to_a_later_end PROPERTIES FIXTURES_REQUIRED 
 # replaced that flotsam did not write and an earlier output only with --overwrite, a damaged checkpoint
 # refused before the output is touched.
 if(DEBIAN_PYTHON)
-  foreach(guard OutputReplacement OutputOwnership DamagedCheckpoint)
+  foreach(guard OutputReplacement OutputOwnership DamagedCheckpoint SlowRun)
     add_test(NAME guards_${guard} COMMAND ${DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/cli_guards.py
       --program $<TARGET_FILE:flotsam> ${guard})
   endforeach()
@@ -193,3 +193,9 @@ add_test(NAME run_warns_of_more_threads_than_cores COMMAND flotsam run ${PROJECT
   --threads 999 --set time.end=0.002 -o ${CMAKE_CURRENT_BINARY_DIR}/many_threads.h5 --overwrite)
 set_tests_properties(run_warns_of_more_threads_than_cores PROPERTIES PASS_REGULAR_EXPRESSION
   "warning: --threads 999 is more than the [0-9]+ cores this process may use")
+
+# A time step that collapses (gravity 1e30) stops the run at once, saying why.
+add_test(NAME run_stops_when_the_step_collapses COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.yaml
+  --set "gravity=[0, -1e30]" -o ${CMAKE_CURRENT_BINARY_DIR}/collapsed_step.h5 --overwrite)
+set_tests_properties(run_stops_when_the_step_collapses PROPERTIES PASS_REGULAR_EXPRESSION
+  "warning: --set gravity: gravity: .g. = 1e.30 m/s.2.*run stopped: at t = 0 s .step 0. the stable time step fell to [0-9.e-]+ s, below 1e-9 of the run's length")

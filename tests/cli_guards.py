@@ -152,6 +152,28 @@ class DamagedCheckpoint(Directory):
                                    r"\(t = 0.1 to 0.1 s\), \d+ statistics rows")
 
 
+class SlowRun(Directory):
+    def test_statistics_reach_the_file_every_few_seconds(self):
+        """Frames far apart (output.every 100 s): the statistics rows are flushed every 5 s of wall time."""
+        out = self.path("slow.h5")
+        env = dict(os.environ, OMP_WAIT_POLICY="passive", OMP_NUM_THREADS="1")
+        run = subprocess.Popen([PROGRAM, "run", os.path.join(ROOT, "scenes", "dam_break_3d.yaml"), "-o", out,
+                                "--set", "time.end=100", "--set", "output.every=100"],
+                               stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=env)
+        try:
+            deadline = time.monotonic() + 60
+            while not os.path.exists(out) and time.monotonic() < deadline:
+                time.sleep(0.05)
+            time.sleep(8)
+            with h5py.File(out, "r", swmr=True) as f:
+                rows = len(f["stats/time"])
+                self.assertEqual(len(f["frames/time"]), 1)
+        finally:
+            run.terminate()
+            run.communicate(timeout=120)
+        self.assertGreater(rows, 0)
+
+
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
     ap.add_argument("--program", required=True)
