@@ -22,7 +22,10 @@ def run_once(flotsam, threads, end, spacing, out, sets=()):
            "--set", f"fluid.spacing={spacing}", "--set", f"time.end={end}", "--set", "output.every=1"]
     for kv in sets:
         cmd += ["--set", kv]
-    text = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout
+    r = subprocess.run(cmd, env=env, capture_output=True, text=True)
+    if r.returncode not in (0, 4):  # 4: the scene's validation window lies beyond a benchmark's short run
+        raise SystemExit(f"{' '.join(cmd)}: exit status {r.returncode}\n{r.stderr}")
+    text = r.stdout
     summary = re.search(r"summary: (\d+) steps .* in ([0-9.]+) s wall .*; ([0-9.e+]+) particle-steps/s", text)
     parts = re.search(r"particles: (\d+) water, (\d+) wall", text)
     stages = {m.group(1): float(m.group(3)) for m in re.finditer(r"^  (\w+)\s+([0-9.]+) s\s+([0-9.]+) %", text, re.M)}
