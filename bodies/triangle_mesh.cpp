@@ -267,6 +267,15 @@ Vector3d closest_on_triangle(const Vector3d& p, const Vector3d& a, const Vector3
 }
 }  // namespace
 
+namespace {
+// The solid angle of triangle ABC seen from q (Van Oosterom & Strackee 1983)
+double solid_angle(const Vector3d& A, const Vector3d& B, const Vector3d& C, const Vector3d& q) {
+  const Vector3d a = A - q, b = B - q, c = C - q;
+  const double la = a.norm(), lb = b.norm(), lc = c.norm();
+  return 2 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+}
+}  // namespace
+
 double TriangleMesh::signed_distance(const Vector3d& q, Vector3d* outward) const {
   double best = std::numeric_limits<double>::infinity(), winding = 0;
   Vector3d nearest = q;
@@ -276,10 +285,7 @@ double TriangleMesh::signed_distance(const Vector3d& q, Vector3d* outward) const
     const Vector3d x = closest_on_triangle(q, A, B, C);
     const double d2 = (x - q).squaredNorm();
     if (d2 < best) best = d2, nearest = x, nearest_triangle = t;
-    // solid angle of the triangle seen from q (Van Oosterom & Strackee 1983)
-    const Vector3d a = A - q, b = B - q, c = C - q;
-    const double la = a.norm(), lb = b.norm(), lc = c.norm();
-    winding += 2 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
+    winding += solid_angle(A, B, C, q);
   }
   const bool inside = winding / (4 * std::numbers::pi) > 0.5;
   const double d = std::sqrt(best);
@@ -294,18 +300,13 @@ double TriangleMesh::signed_distance(const Vector3d& q, Vector3d* outward) const
 
 double TriangleMesh::winding_number(const Vector3d& q) const {
   double solid = 0;
-  for (const auto& t : triangles) {  // solid angle of each triangle seen from q (Van Oosterom & Strackee 1983)
-    const Vector3d a = vertices[t[0]] - q, b = vertices[t[1]] - q, c = vertices[t[2]] - q;
-    const double la = a.norm(), lb = b.norm(), lc = c.norm();
-    solid += 2 * std::atan2(a.dot(b.cross(c)), la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la);
-  }
+  for (const auto& t : triangles) solid += solid_angle(vertices[t[0]], vertices[t[1]], vertices[t[2]], q);
   return solid / (4 * std::numbers::pi);
 }
 
 bool TriangleMesh::overlapping_shells(Vector3d& where, std::size_t samples) const {
   Vector3d lo, hi;
   bounds(lo, hi);
-  where = lo;
   const double nudge = 1e-6 * (hi - lo).norm();
   const std::size_t stride = std::max<std::size_t>(1, triangles.size() / samples);
   for (std::size_t k = 0; k < triangles.size(); k += stride) {

@@ -45,9 +45,8 @@ struct TriangleMesh {
 
   // The generalised winding number at q: 1 inside a closed shell, 0 outside, 2 where two shells overlap.
   double winding_number(const Eigen::Vector3d& q) const;
-  // A point just inside a face that lies inside another shell of the mesh as well (so that its volume
-  // counts that part twice), if one is found among up to `samples` faces; else the mesh's bounds' low corner
-  // with found = false.
+  // True if a point just inside one of up to `samples` faces lies inside another shell of the mesh as
+  // well (its volume then counts that part twice); `where` is then that point.
   bool overlapping_shells(Eigen::Vector3d& where, std::size_t samples = 2000) const;
 
   // Checks closedness and orientation and turns an inside-out mesh outward; `what` names it in errors.

@@ -18,13 +18,6 @@ double lattice_kernel_sum(const Kernel<Dim>& k, double dx) {
   return sum;
 }
 
-namespace {
-// Interior lattice cells along one axis.
-inline int interior_cells(double length, double dx) {
-  return static_cast<int>(std::floor(length / dx + 1e-9));
-}
-}  // namespace
-
 template <int Dim>
 void add_tank_walls(Particles<Dim>& p, const Tank<Dim>& tank, double dx) {
   // Per axis: coordinates with a tag, -1 in the low wall, 0 inside, +1 in the high wall.
@@ -67,9 +60,8 @@ std::size_t add_water(Particles<Dim>& p, const Tank<Dim>& tank, const std::vecto
   for (const auto& b : boxes) {
     Eigen::Matrix<int, Dim, 1> lo, hi;
     for (int d = 0; d < Dim; ++d) {
-      // cells whose centre lies in [min, max)
-      lo[d] = std::max(0, static_cast<int>(std::ceil((b.min[d] - tank.origin[d]) / dx - 0.5 - 1e-9)));
-      hi[d] = std::min(n[d], static_cast<int>(std::ceil((b.max[d] - tank.origin[d]) / dx - 0.5 - 1e-9)));
+      const auto [first, last] = cells_within(b.min[d] - tank.origin[d], b.max[d] - tank.origin[d], n[d], dx);
+      lo[d] = static_cast<int>(first), hi[d] = static_cast<int>(last);
       if (hi[d] <= lo[d]) goto next_box;
     }
     {

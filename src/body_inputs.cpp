@@ -8,6 +8,7 @@
 #include <BulletCollision/CollisionShapes/btCollisionShape.h>
 
 #include "overlaps.hpp"
+#include "tank.hpp"
 
 namespace flotsam {
 
@@ -53,18 +54,19 @@ void require_no_overlaps(const Scene& s) {
   Vec<Dim> origin, size, g;
   for (int d = 0; d < Dim; ++d) {
     origin[d] = s.tank.origin[d], g[d] = s.gravity[d];
-    size[d] = std::max(1.0, std::round(s.tank.size[d] / dx)) * dx;  // as the run rounds it
+    size[d] = lattice_length(s.tank.size[d], dx);
   }
   const auto& names = wall_names(Dim);
   std::vector<bool> walls(2 * Dim);
   for (int w = 0; w < 2 * Dim; ++w)
-    walls[w] = std::find(s.tank.walls.begin(), s.tank.walls.end(), names[w]) != s.tank.walls.end();
+    walls[w] = s.tank.walled(names[w]);
   // the bodies as the run places them (their centres of mass, a mesh's principal axes)
   const RigidBodies<Dim> bodies(rigid_body_inputs<Dim>(s), g, s.depth, dx, origin, size, walls, false);
   const double margin = 0.01 * dx;
   std::vector<Solid> solids;
   std::vector<const BodySpec*> specs;  // per solid; none for a wall
-  std::vector<std::string> keys;
+  std::vector<std::string> keys;       // per solid: the scene's key (bodies[0]), a wall's name
+  std::vector<std::string> listed;     // per solid: its name in an overlaps list
   for (std::size_t k = 0; k < bodies.bodies().size(); ++k) {
     const auto& b = bodies.bodies()[k];
     const bool obstacle = k >= s.bodies.size();
@@ -73,6 +75,7 @@ void require_no_overlaps(const Scene& s) {
                       b.state.position, b.state.orientation, false});
     specs.push_back(&spec);
     keys.push_back(obstacle ? fmt::format("obstacles[{}]", k - s.bodies.size()) : fmt::format("bodies[{}]", k));
+    listed.push_back(spec.name);
   }
   if (!s.tank.motion.starts_off_rest)
     for (int d = 0; d < Dim; ++d)
@@ -83,13 +86,12 @@ void require_no_overlaps(const Scene& s) {
                           centre, Quaternion::Identity(), true});
         specs.push_back(nullptr);
         keys.push_back(names[2 * d + side]);
+        listed.push_back(names[2 * d + side]);
       }
   const double tolerance = 0.25 * dx;
   const auto meant = [&](std::size_t a, std::size_t b) {
     const auto lists = [&](std::size_t x, std::size_t y) {
-      if (!specs[x]) return false;
-      const std::string& other = specs[y] ? specs[y]->name : keys[y];
-      return std::find(specs[x]->overlaps.begin(), specs[x]->overlaps.end(), other) != specs[x]->overlaps.end();
+      return specs[x] && std::find(specs[x]->overlaps.begin(), specs[x]->overlaps.end(), listed[y]) != specs[x]->overlaps.end();
     };
     return lists(a, b) || lists(b, a);
   };
@@ -97,15 +99,14 @@ void require_no_overlaps(const Scene& s) {
   std::string first_at;
   for (const Overlap& o : find_overlaps(solids, tolerance)) {
     if (meant(o.a, o.b)) continue;
-    // the one to move: a body rather than an obstacle or a wall
+    // the one to move: a body rather than an obstacle or a wall (walls come last: o.a is never one)
     const std::size_t moved = specs[o.b] && specs[o.b]->coupling != "obstacle" ? o.b : o.a;
     const std::size_t other = moved == o.a ? o.b : o.a;
     if (first_at.empty()) first_at = s.at(keys[moved]);
     lines.push_back(fmt::format("{} and {} overlap by {:.3g} mm (near [{:.4g}]): move it ({}.position) or make it "
                                 "smaller ({}.shape), or if the contact is meant give it overlaps: [{}]",
                                 solids[moved].name, solids[other].name, 1e3 * o.depth,
-                                fmt::join(o.at.data(), o.at.data() + Dim, ", "), keys[moved], keys[moved],
-                                specs[other] ? specs[other]->name : keys[other]));
+                                fmt::join(o.at.data(), o.at.data() + Dim, ", "), keys[moved], keys[moved], listed[other]));
   }
   if (!lines.empty())
     throw SceneError(fmt::format("{}: solids overlap where the run starts, by more than a quarter of the spacing "

@@ -115,10 +115,10 @@ OutputLock::OutputLock(const std::string& output_path) : path_(lock_path(output_
       break;
     ::close(fd_);
   }
+  // Best effort: without its text the lock still holds, and a second claim is refused without the holder's id.
   const std::string text = fmt::format("process {} on {}\n", ::getpid(), host_name());
-  if (::ftruncate(fd_, 0) != 0 || ::pwrite(fd_, text.data(), text.size(), 0) != static_cast<ssize_t>(text.size())) {
-    // the lock holds without its text; a second claim is still refused, without the holder's id
-  }
+  [[maybe_unused]] const bool said =
+      ::ftruncate(fd_, 0) == 0 && ::pwrite(fd_, text.data(), text.size(), 0) == static_cast<ssize_t>(text.size());
 }
 
 OutputLock::~OutputLock() {

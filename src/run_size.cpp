@@ -14,20 +14,13 @@
 namespace flotsam {
 
 namespace {
-// Peak resident bytes per particle, measured at two sizes of the dam breaks (docs/reliability.md):
-// the pressure system and its preconditioner make most of ISPH's.
+// Peak resident bytes per particle: the slopes of peak RSS between two sizes of the dam breaks, rounded up
+// (docs/reliability.md); the pressure system and its preconditioner make most of ISPH's.
 double bytes_per_particle(const Scene& s) {
   if (s.fluid.model == "wcsph") return s.dimension == 2 ? 700.0 : 1000.0;
   return 3300.0;
 }
 constexpr double program_bytes = 40e6;  // the program and its libraries, no particles
-
-// Lattice sites (i + 1/2) dx of [0, length) whose centre lies in [lo, hi), lo and hi from the origin.
-double sites(double lo, double hi, double length, double dx) {
-  const double n = std::floor(length / dx + 1e-9);
-  const double a = std::max(0.0, std::ceil(lo / dx - 0.5 - 1e-9)), b = std::min(n, std::ceil(hi / dx - 0.5 - 1e-9));
-  return std::max(0.0, b - a);
-}
 
 // A body's particles: a shell one kernel support deep inside its bounding box (filled for a
 // koshizuka-oka body), an upper bound of what sample_body takes.
@@ -73,15 +66,13 @@ RunSize estimate_run_size(const Scene& s) {
   const int dim = s.dimension;
   const double dx = s.fluid.spacing, support = 2 * s.fluid.smoothing_ratio * dx;
   std::vector<double> length(dim);
-  for (int d = 0; d < dim; ++d) length[d] = std::max(1.0, std::round(s.tank.size[d] / dx)) * dx;  // as the run rounds it
+  for (int d = 0; d < dim; ++d) length[d] = lattice_length(s.tank.size[d], dx);
   const auto& names = wall_names(dim);
   const int layers = s.tank.wall_layers > 0 ? s.tank.wall_layers : wall_layers_for(support, dx);
   double all = 1, inside = 1;
   for (int d = 0; d < dim; ++d) {
-    const double n = std::floor(length[d] / dx + 1e-9);
-    int walls = 0;
-    for (int side = 0; side < 2; ++side)
-      walls += std::count(s.tank.walls.begin(), s.tank.walls.end(), names[2 * d + side]) > 0;
+    const double n = lattice_cells(length[d], dx);
+    const int walls = s.tank.walled(names[2 * d]) + s.tank.walled(names[2 * d + 1]);
     all *= n + walls * layers;
     inside *= n;
   }
@@ -97,8 +88,9 @@ RunSize estimate_run_size(const Scene& s) {
     }
     double n = 1, tank = 1, box = 1;
     for (int d = 0; d < dim; ++d) {
-      n *= sites(w.min[d] - s.tank.origin[d], w.max[d] - s.tank.origin[d], length[d], dx);
-      tank *= std::floor(length[d] / dx + 1e-9), box *= std::floor((w.max[d] - w.min[d]) / dx);
+      const auto [first, last] = cells_within(w.min[d] - s.tank.origin[d], w.max[d] - s.tank.origin[d], lattice_cells(length[d], dx), dx);
+      n *= std::max(0.0, last - first);  // the run's add_water: the sites whose centre lies in the box
+      tank *= lattice_cells(length[d], dx), box *= std::floor((w.max[d] - w.min[d]) / dx);
     }
     // a tank that starts turned holds the box's water in the world, where the turned tank's lattice is
     r.water += s.tank.motion.starts_off_rest ? std::min(tank, box) : n;

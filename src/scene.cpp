@@ -509,15 +509,22 @@ std::vector<std::string> read_overlaps(const Context& c, Map& m, const std::stri
   return out;
 }
 
-void check_overlap_names(const Context& c, const YAML::Node& list, const std::string& group,
-                         const std::vector<BodySpec>& specs, const std::vector<std::string>& names) {
-  for (std::size_t i = 0; i < specs.size(); ++i)
-    for (std::size_t k = 0; k < specs[i].overlaps.size(); ++k) {
-      const std::string& x = specs[i].overlaps[k];
-      if (x != specs[i].name && std::find(names.begin(), names.end(), x) != names.end()) continue;
-      fail(c, list[i]["overlaps"][k], fmt::format("{}[{}].overlaps[{}]", group, i, k),
-           fmt::format("expected the name of another body, an obstacle or a wall, one of: {}; got '{}'", fmt::join(names, ", "), x));
-    }
+// Each name in a body's or an obstacle's overlaps is another body's, an obstacle's or a wall's.
+void check_overlap_names(const Context& c, const YAML::Node& top, const Scene& s) {
+  std::vector<std::string> names = s.tank.walls;
+  for (const auto* list : {&s.bodies, &s.obstacles})
+    for (const auto& b : *list) names.push_back(b.name);
+  for (const auto* list : {&s.bodies, &s.obstacles}) {
+    const std::string group = list == &s.bodies ? "bodies" : "obstacles";
+    for (std::size_t i = 0; i < list->size(); ++i)
+      for (std::size_t k = 0; k < (*list)[i].overlaps.size(); ++k) {
+        const std::string& x = (*list)[i].overlaps[k];
+        if (x != (*list)[i].name && std::find(names.begin(), names.end(), x) != names.end()) continue;
+        fail(c, top[group][i]["overlaps"][k], fmt::format("{}[{}].overlaps[{}]", group, i, k),
+             fmt::format("expected the name of another body, an obstacle or a wall, one of: {}; got '{}'",
+                         fmt::join(names, ", "), x));
+      }
+  }
 }
 
 // A body's or an obstacle's position must lie in the tank; a mesh's places the file's origin, and its
@@ -851,13 +858,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
     top["obstacles"];
   }
 
-  {
-    std::vector<std::string> names = s.tank.walls;
-    for (const auto* list : {&s.bodies, &s.obstacles})
-      for (const auto& b : *list) names.push_back(b.name);
-    check_overlap_names(c, top.node()["bodies"], "bodies", s.bodies, names);
-    check_overlap_names(c, top.node()["obstacles"], "obstacles", s.obstacles, names);
-  }
+  check_overlap_names(c, top.node(), s);
   if (s.water.empty() && s.bodies.empty())
     fail(c, water, "water", "no water and no bodies: the scene has nothing to simulate");
   // water standing in containers: the body is a container

@@ -1,6 +1,7 @@
 // A scene as an engineer wrote it, validated and with every default filled in. Dimension-agnostic:
 // vectors hold `dimension` components. SI units throughout.
 #pragma once
+#include <algorithm>
 #include <array>
 #include <map>
 #include <stdexcept>
@@ -178,6 +179,7 @@ struct Scene {
   struct Tank {
     std::vector<double> origin, size;
     std::vector<std::string> walls;
+    bool walled(const std::string& wall) const { return std::find(walls.begin(), walls.end(), wall) != walls.end(); }
     int wall_layers = 0;  // 0: enough to fill the kernel support
     TankMotion motion;
   } tank;

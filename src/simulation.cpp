@@ -71,11 +71,11 @@ Simulation<Dim>::Simulation(const Scene& scene)
   // walls' lattice then continues the water's, with no wider seam along a wall's edge for water to slip
   // into (the 3D flood's 1 m at 0.014 m leaked along the floor's edge: docs/stability.md).
   for (int d = 0; d < Dim; ++d)
-    tank.size[d] = std::max(1.0, std::round(scene.tank.size[d] / dx)) * dx;
+    tank.size[d] = lattice_length(scene.tank.size[d], dx);
   lattice_size_ = tank.size;
   const auto& names = wall_names(Dim);
   for (int w = 0; w < 2 * Dim; ++w)
-    tank.wall[w] = std::find(scene.tank.walls.begin(), scene.tank.walls.end(), names[w]) != scene.tank.walls.end();
+    tank.wall[w] = scene.tank.walled(names[w]);
   tank.layers = scene.tank.wall_layers > 0 ? scene.tank.wall_layers : wall_layers_for(kernel_.support(), dx);
 
   std::vector<Box<Dim>> boxes;

@@ -193,7 +193,7 @@ TEST_CASE("directories, binary files, tabs, duplicate keys and misspellings are 
   std::ofstream(binary, std::ios::binary) << std::string("\x7f" "ELF\x02\x01\x01\x00\x00", 9) << "name: x\n";
   CHECK(load_error(binary) == binary + ": this is not a text file (byte 0x7f at offset 0 is no UTF-8 text): a scene is YAML text");
   CHECK_THAT(error_of(std::string(good) + "probes: [\xff\xfe]\n"), Catch::Contains("byte 0xff at offset"));
-  CHECK(error_of("name: t\n") .find("a tab") == std::string::npos);
+  CHECK(error_of("name: t\n").find("a tab") == std::string::npos);
   CHECK(error_of(replace(good, "  spacing: 0.01", "\tspacing: 0.01")) == "scene.yaml:5:1: a tab in the indentation: YAML indents with spaces only");
   CHECK(error_of(replace(good, "name: t", "name: t   \t# a tab after the text is fine")).empty());
   CHECK(error_of(replace(good, "  spacing: 0.01", "  spacing: 0.01\n  spacing: 0.02")) ==
