@@ -215,6 +215,7 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
     }
     b.passive = in.coupling == "koshizuka-oka";
     b.strong = in.coupling == "bullet";
+    b.projected = in.projected;
     b.held = in.held_until > 0;
     if (in.obstacle) {
       b.strong = false;
@@ -242,8 +243,12 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     auto& b = bodies_[k];
     // a passive solid is fluid to the projection all through: filled, not a shell
-    sample_body(b.shape, dx_, b.passive ? std::numeric_limits<double>::infinity() : support, samples[k], normals[k]);
-    if (!b.passive) continue;
+    sample_body(b.shape, dx_, b.projected ? std::numeric_limits<double>::infinity() : support, samples[k], normals[k]);
+    if (!b.projected) continue;
+    if (!b.passive) {  // Bullet's: its centre and inertia are the shape's
+      b.solid_density = b.mass / static_cast<double>(samples[k].size()) / (std::pow(dx_, Dim) * (Dim == 2 ? depth_ : 1.0));
+      continue;
+    }
     // Its centre is its particles' centroid (where the rigid projection's angular momentum is taken);
     // its inertia and density are its particles'.
     Vec<Dim> centroid = Vec<Dim>::Zero();
@@ -274,7 +279,7 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
   });
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     for (std::size_t s = 0; s < samples[k].size(); ++s) {
-      p.add(Vec<Dim>::Zero(), bodies_[k].passive ? ParticleKind::solid : ParticleKind::body);
+      p.add(Vec<Dim>::Zero(), bodies_[k].passive ? ParticleKind::solid : bodies_[k].projected ? ParticleKind::rigid : ParticleKind::body);
       p.material_density.back() = bodies_[k].solid_density;  // 0 for a Bullet body: the water's, set later
       p.body.back() = static_cast<std::int32_t>(k);
       p.local.back() = samples[k][s];
@@ -345,7 +350,7 @@ void RigidBodies<Dim>::gather_wrench(const Particles<Dim>& p, const std::vector<
   // 2D forces are per metre of depth
   const double scale = Dim == 2 ? depth_ : 1.0;
   for (std::size_t b = 0; b < nb; ++b) {
-    if (bodies_[b].passive) continue;  // its wrench is its momentum's change (move_passive_solids)
+    if (bodies_[b].projected) continue;  // its wrench is its particles' change (move_passive_solids, gather_projected_wrench)
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero(), fi = Vec3::Zero(), ti = Vec3::Zero();
     for (int t = 0; t < threads; ++t) {
       f += partial_force_[t * nb + b], tq += partial_torque_[t * nb + b];
@@ -512,7 +517,7 @@ void RigidBodies<Dim>::move_passive_solids(Particles<Dim>& p, double dt) {
     const int t = omp_get_thread_num();
 #pragma omp for schedule(static)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
-      if (p.kind[i] != ParticleKind::solid) continue;
+      if (p.kind[i] != ParticleKind::solid || !bodies_[p.body[i]].passive) continue;
       const std::int32_t b = p.body[i];
       partial_moments_[t * nb + b].add(to3<Dim>(p.position[i]) - bodies_[b].state.position, to3<Dim>(p.velocity[i]));
     }
@@ -551,6 +556,44 @@ void RigidBodies<Dim>::move_passive_solids(Particles<Dim>& p, double dt) {
     body.state.angular_velocity = omega_at(body.state.orientation);
   }
   place_particles(p);
+}
+
+template <int Dim>
+void RigidBodies<Dim>::gather_projected_wrench(const Particles<Dim>& p, double dt) {
+  const std::size_t nb = bodies_.size();
+  const int threads = omp_get_max_threads();
+  for (auto* partial : {&partial_force_, &partial_torque_}) partial->assign(threads * nb, Vec3::Zero());
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  const double inv_dt = 1.0 / dt;
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num();
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+      if (p.kind[i] != ParticleKind::rigid) continue;
+      const std::int32_t b = p.body[i];
+      const RigidBody<Dim>& body = bodies_[b];
+      const RigidState& s = body.state;  // at the start of the step: Bullet has not stepped yet
+      const Vec3 r = s.orientation * to3<Dim>(p.local[i]);
+      const Vec3 a = (to3<Dim>(p.velocity[i]) - s.velocity - s.angular_velocity.cross(r)) * inv_dt - gravity_;
+      partial_force_[t * nb + b] += a;
+      partial_torque_[t * nb + b] += r.cross(a);
+    }
+  }
+  for (std::size_t b = 0; b < nb; ++b) {
+    auto& body = bodies_[b];
+    if (!body.projected || body.passive) continue;
+    Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
+    for (int t = 0; t < threads; ++t) f += partial_force_[t * nb + b], tq += partial_torque_[t * nb + b];
+    const double m = body.mass / static_cast<double>(body.particles);
+    body.force = m * f, body.torque = m * tq;
+    body.impact_force = body.impact_torque = Vec3::Zero();
+  }
+}
+
+template <int Dim>
+bool RigidBodies<Dim>::any_projected() const {
+  return std::any_of(bodies_.begin(), bodies_.end(), [](const auto& b) { return b.projected && !b.passive; });
 }
 
 template <int Dim>

@@ -43,6 +43,10 @@ struct RigidBodyInput {
   // A fixed obstacle: a static Bullet shape and a wall of particles from one geometry; its wrench is
   // the water's force on it, its contact forces the bodies' (no mass, no motion).
   bool obstacle = false;
+  // A Bullet body solved as fluid of its density in the ISPH projection (ParticleKind::rigid): the
+  // projection's change of its particles' velocities is the water's force on it (body_inputs.cpp says
+  // which bodies: free ones under ISPH).
+  bool projected = false;
 };
 
 // A tank wall as Bullet's static slab outside the water's face: low (side 0) or high end of axis d, from
@@ -73,6 +77,9 @@ struct RigidBody {
   Vec3 acceleration = Vec3::Zero(), angular_acceleration = Vec3::Zero();
   bool strong = true;    // coupling bullet (strong) or bullet-explicit
   bool passive = false;  // coupling koshizuka-oka
+  // Its particles are fluid to the projection, of the body's density (koshizuka-oka, and a projected
+  // Bullet body): filled, kind solid.
+  bool projected = false;
   bool held = false;     // held where it started (input.held_until not yet reached)
   int bullet = -1;       // the body's index in the Bullet world (-1: passive); an obstacle's among its statics
   // Passive: the inertia of its particles per unit particle mass, body frame (passive_solid.hpp), and the
@@ -111,6 +118,10 @@ class RigidBodies {
   // moved over dt with it, and its particles placed; force and torque are the rates of change of the
   // body's momentum and angular momentum less gravity.
   void move_passive_solids(Particles<Dim>& p, double dt);
+  // Projected Bullet bodies: the water's wrench over the step, the sum of what the projection did to
+  // their particles beyond gravity, m_k (u_k - u_k^n) / dt - m_k g, about the centre of mass.
+  void gather_projected_wrench(const Particles<Dim>& p, double dt);
+  bool any_projected() const;
 
   // A checkpoint: each body's state and last wrench, accelerations and contacts, the coupling's
   // iterates and quasi-Newton pairs, and the Bullet world (BulletWorld::save). restore() into bodies

@@ -12,11 +12,16 @@ namespace flotsam {
 // Written as the HDF5 `kind` dataset: keep the values stable.
 //   body:  the boundary particles of a Bullet body (a moving wall to the water);
 //   solid: the particles of a Koshizuka-Oka passively moving solid, solved as fluid of the body's density
-//          and then given the body's rigid motion (bodies/passive_solid.hpp).
-enum class ParticleKind : std::uint8_t { water = 0, wall = 1, body = 2, solid = 3 };
+//          and then given the body's rigid motion (bodies/passive_solid.hpp);
+//   rigid: the particles of a Bullet body under ISPH, solved as fluid of the body's density, whose change
+//          over the step is the water's force on the body; it meets walls and other solids through
+//          Bullet's contacts only, not through the pressure (pressure_coupled).
+enum class ParticleKind : std::uint8_t { water = 0, wall = 1, body = 2, solid = 3, rigid = 4 };
 
 // Takes part in the flow equations (predictor, pressure solve, pressure gradient) as fluid.
-inline bool is_fluid(ParticleKind k) { return k == ParticleKind::water || k == ParticleKind::solid; }
+inline bool is_fluid(ParticleKind k) { return k == ParticleKind::water || k == ParticleKind::solid || k == ParticleKind::rigid; }
+// A solid's particle solved as fluid of its body's density (solid or rigid).
+inline bool is_solid(ParticleKind k) { return k == ParticleKind::solid || k == ParticleKind::rigid; }
 
 template <int Dim>
 struct Particles {
@@ -35,6 +40,17 @@ struct Particles {
   std::vector<std::int32_t> body;  // body and solid particles: their body's index; -1 for water and walls
   std::vector<V> local;            // body and solid particles: position in the body's frame (about its centre of mass)
   std::vector<V> local_normal;     // body and solid particles: outward normal of the nearest surface, body frame
+
+  // Whether the projection couples i and j (the pressure system's pair, the pressure gradient, the
+  // viscous term): always, except a rigid particle with a wall or another body's particle, which Bullet's
+  // contacts hold (through the pressure, a body resting on the floor took no weight on its contacts and
+  // so no friction, and slid).
+  bool pressure_coupled(std::size_t i, std::size_t j) const {
+    const ParticleKind a = kind[i], b = kind[j];
+    if (a != ParticleKind::rigid && b != ParticleKind::rigid) return true;
+    if (a == ParticleKind::water || b == ParticleKind::water) return true;
+    return a == b && body[i] == body[j];
+  }
 
   double mass = 0;    // of a water particle, rho0 V (a solid particle's is material_density V)
   double volume = 0;  // dx^Dim

@@ -22,7 +22,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!is_fluid(p.kind[i])) continue;
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>&, double, double, double) {
-      if (!is_fluid(p.kind[j])) std::atomic_ref<std::int32_t>(row_of_[j]).store(0, std::memory_order_relaxed);
+      if (!is_fluid(p.kind[j]) && p.pressure_coupled(i, j)) std::atomic_ref<std::int32_t>(row_of_[j]).store(0, std::memory_order_relaxed);
     });
   }
   particle_of_.clear();
@@ -57,6 +57,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
     const Vec<Dim> wall_g = water ? Vec<Dim>::Zero() : Vec<Dim>(gravity - p.acceleration[i]);
     const Vec<Dim> n_w = p.normal[i];
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double F, double lap) {
+      if (!p.pressure_coupled(i, j)) return;  // a rigid particle meets walls and other solids through contacts
       const bool water_j = is_fluid(p.kind[j]);
       by_body = by_body || p.kind[j] == ParticleKind::body;
       if (!water && !water_j) return;  // a wall row averages over water only
@@ -132,7 +133,7 @@ void PressurePoisson<Dim>::update_moving_rows(const Particles<Dim>& p, const Ker
     const Vec<Dim> wall_g = gravity - p.acceleration[i];
     double b = 0;
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double, double lap) {
-      if (!is_fluid(p.kind[j])) return;
+      if (!is_fluid(p.kind[j]) || !p.pressure_coupled(i, j)) return;
       const double a = lap * density_weight(p, i, j, rho0);
       b += p.material_density[j] * a * wall_g.dot(xij);
       if (row_of_[j] < 0) b += a * p.pressure[j];

@@ -46,7 +46,7 @@ inline double laplacian_weight(const Kernel<Dim>& k, double volume, double r) {
 // solid's particle differ. Symmetric: the pressure system stays symmetric positive definite.
 template <int Dim>
 inline double density_weight(const Particles<Dim>& p, std::size_t i, std::size_t j, double rho0) {
-  if (p.kind[i] != ParticleKind::solid && p.kind[j] != ParticleKind::solid) return 1.0;
+  if (!is_solid(p.kind[i]) && !is_solid(p.kind[j])) return 1.0;
   return 2.0 * rho0 / (p.material_density[i] + p.material_density[j]);
 }
 
@@ -98,14 +98,17 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
       continue;
     }
     M m = M::Zero();
-    double sum = self;
+    double sum = self, coupled = self;  // coupled: over what a rigid particle meets in the projection
     unsigned fluid = 1;
     constexpr std::int64_t none = -2;  // solids: a body's index, or -1 for the tank's walls
     std::int64_t solid = none;
     bool between = false, water = true;
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double W, double F, double) {
       sum += W;
-      if (correction) add_symmetric_outer_product(m, -p.volume * F, xij);
+      // a rigid particle's gradient is over what it meets in the projection (pressure_gradient): so is its correction
+      const bool meets = p.kind[i] != ParticleKind::rigid || p.pressure_coupled(i, j);
+      if (meets) coupled += W;
+      if (correction && meets) add_symmetric_outer_product(m, -p.volume * F, xij);
       water = water && p.kind[j] == ParticleKind::water;
       if (is_fluid(p.kind[j])) {
         ++fluid;
@@ -115,6 +118,9 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
       if (solid == none) solid = id;
       else between = between || id != solid;
     });
+    // A rigid particle's overlap with walls and other solids is Bullet's contact, not a compression: its
+    // density counts them only up to the reference density, beyond what the water and its own body give.
+    if (p.kind[i] == ParticleKind::rigid) sum = std::min(sum, std::max(1.0 / p.volume, coupled));
     p.density[i] = p.mass * sum;
     if (correction) {
       mirror_lower(m);
@@ -164,7 +170,7 @@ void mark_free_surface(Particles<Dim>& p, double rho0, double beta,
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)
     p.free_surface[i] = is_fluid(p.kind[i]) && (p.density[i] < beta * rho0 ||
-                                                (fluid_count && (*fluid_count)[i] < trapped));
+                                                (fluid_count && p.kind[i] == ParticleKind::water && (*fluid_count)[i] < trapped));
 }
 
 // Predictor acceleration of the water: nu lap(u) + g. Walls enter with their own velocity (no slip).
@@ -191,10 +197,12 @@ void viscous_and_gravity(Particles<Dim>& p, const KernelPairs<Dim>& pairs, doubl
     if (!is_fluid(p.kind[i])) continue;
     Vec<Dim> lap = Vec<Dim>::Zero();
     const Vec<Dim>& ui = p.velocity[i];
+    const bool rigid = p.kind[i] == ParticleKind::rigid;
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>&, double, double, double a) {
+      if (rigid && !p.pressure_coupled(i, j)) return;
       lap += pair_viscosity(p, nu, nu_t, i, j) * a * (p.velocity[j] - ui);
     });
-    if (p.kind[i] == ParticleKind::solid) lap *= p.mass / (p.volume * p.material_density[i]);  // rho0 / rho_s
+    if (is_solid(p.kind[i])) lap *= p.mass / (p.volume * p.material_density[i]);  // rho0 / rho_s
     p.acceleration[i] = lap + g;
   }
 }
@@ -244,7 +252,9 @@ inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const KernelPairs<Dim
   rhs[0] = w0 * Pi;
   // a free-surface particle keeps its Dirichlet value, one by a wall or a body its P_i: no fit to gather
   const bool fit = water_only && !p.free_surface[i];
+  const bool rigid = p.kind[i] == ParticleKind::rigid;  // what it does not meet counts as at its own pressure
   for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double w, double F, double) {
+    if (rigid && !p.pressure_coupled(i, j)) return;
     const Vec<Dim> g = F * xij;
     pressure_sum += p.pressure[j] * g;
     kernel_sum += g;

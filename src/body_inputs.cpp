@@ -39,10 +39,17 @@ RigidBodyInput rigid_body_input(const BodySpec& b) {
   return in;
 }
 
+bool solved_in_projection(const BodySpec& b) {
+  return b.coupling == "koshizuka-oka" || b.coupling == "bullet-projected";
+}
+
 template <int Dim>
 std::vector<RigidBodyInput> rigid_body_inputs(const Scene& s) {
   std::vector<RigidBodyInput> inputs;
-  for (const auto& b : s.bodies) inputs.push_back(rigid_body_input<Dim>(b));
+  for (const auto& b : s.bodies) {
+    inputs.push_back(rigid_body_input<Dim>(b));
+    inputs.back().projected = solved_in_projection(b);
+  }
   for (const auto& b : s.obstacles) inputs.push_back(rigid_body_input<Dim>(b));
   return inputs;
 }

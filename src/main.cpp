@@ -49,6 +49,8 @@ void print_plan(const Simulation<Dim>& sim) {
                  body.input.name, body.particles, body.mass, body.volume, body.inertia[0], body.inertia[1],
                  body.inertia[2], body.input.coupling);
       if (body.passive) fmt::print(" (filled, particles of density {:.6g} kg/m^3)", body.solid_density);
+      else if (body.projected) fmt::print(" (filled, solved in the projection as fluid of density {:.6g} kg/m^3)", body.solid_density);
+      else if (body.strong) fmt::print(" (a shell of boundary particles, strongly coupled)");
       fmt::print("\n");
     }
     fmt::print("Bullet world: {}\n", b->has_bullet() ? "the tank's walls, the obstacles and the bullet bodies"

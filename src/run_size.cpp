@@ -8,6 +8,7 @@
 #include <limits>
 #include <string>
 
+#include "body_inputs.hpp"
 #include "shape.hpp"
 #include "tank.hpp"
 
@@ -22,8 +23,8 @@ double bytes_per_particle(const Scene& s) {
 }
 constexpr double program_bytes = 40e6;  // the program and its libraries, no particles
 
-// A body's particles: a shell one kernel support deep inside its bounding box (filled for a
-// koshizuka-oka body), an upper bound of what sample_body takes.
+// A body's particles: a shell one kernel support deep inside its bounding box (filled for a body solved
+// in the projection), an upper bound of what sample_body takes.
 template <int Dim>
 double body_particles(const BodySpec& b, double dx, double support) {
   Eigen::Matrix<double, Dim, 1> half;
@@ -39,7 +40,7 @@ double body_particles(const BodySpec& b, double dx, double support) {
     outer *= 2 * half[d] / dx + 1;
     inner *= std::max(0.0, (2 * half[d] - 2 * support) / dx);
   }
-  return b.coupling == "koshizuka-oka" ? outer : outer - inner;
+  return solved_in_projection(b) ? outer : outer - inner;
 }
 }  // namespace
 

@@ -135,7 +135,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
   particles_.volume = particles_.mass / rho0;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     if (particles_.kind[i] != ParticleKind::water) particles_.density[i] = rho0;  // walls are not summed
-    if (particles_.kind[i] != ParticleKind::solid) particles_.material_density[i] = rho0;
+    if (!is_solid(particles_.kind[i])) particles_.material_density[i] = rho0;
   }
 
   // The domain a particle may not leave: the tank with its walls, and three times the tank's size
@@ -154,8 +154,8 @@ Simulation<Dim>::Simulation(const Scene& scene)
   const double skin = scene.fluid.neighbour_skin * kernel_.h();
   const bool bullet = bodies_ && bodies_->has_bullet();
   if (scene.fluid.model == "wcsph") {
-    if (bodies_ && bodies_->any_passive())  // the scene's validation says so first, with the file and line
-      throw std::runtime_error("the koshizuka-oka coupling needs fluid.model: isph");
+    if (bodies_ && (bodies_->any_passive() || bodies_->any_projected()))  // the scene's validation says so first, with the file and line
+      throw std::runtime_error("the koshizuka-oka and bullet-projected couplings need fluid.model: isph");
     WcsphParameters<Dim> par;
     par.eos = {rho0, scene.fluid.wcsph.sound_speed, 7.0};
     par.nu = scene.fluid.viscosity;
@@ -403,6 +403,9 @@ void Simulation<Dim>::add_body_stages(const Fluid& f, const std::string& wrench_
               "inertia tensor in 3D), the bodies moved, their particles placed",
               [this] { bodies_->move_passive_solids(particles_, dt_); });
   if (!bodies_->has_bullet()) return;
+  if (bodies_->any_projected())
+    add_stage("projected_wrench", "the projection's change of the solid particles' velocities beyond gravity, summed per body",
+              [this] { bodies_->gather_projected_wrench(particles_, dt_); });
   add_stage("body_wrench", wrench_what,
             [this, &f] { bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body()); });
   add_stage("bullet_step",
@@ -724,9 +727,10 @@ void Simulation<Dim>::watch_energy() {
     const auto& body = bodies_->bodies()[worst];
     culprit += fmt::format(", body '{}' the most of the bodies, {:.4g} J", body.input.name, most);
     if (scene_.fluid.model == "isph")
-      advice = body.passive  ? "coupling: bullet for it, "
-               : body.strong ? "coupling: koshizuka-oka or a finer fluid.spacing for it, "
-                             : "coupling: bullet (strong) for it, ";
+      advice = body.passive     ? "coupling: bullet for it, "
+               : body.projected ? "coupling: bullet (strong) for it, "
+               : body.strong    ? "coupling: bullet-projected or a finer fluid.spacing for it, "
+                                : "coupling: bullet (strong) for it, ";
   }
   throw std::runtime_error(fmt::format(
       "unstable at step {}, t = {:.6g} s: the water's and bodies' energy grew by {:.3g} % of the {:.4g} J they "

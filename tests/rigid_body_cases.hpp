@@ -108,4 +108,18 @@ inline Vec<2> water_momentum(const Simulation<2>& sim) {  // per metre of depth
   return m;
 }
 
+// The circle of momentum_scene under ISPH for 0.1 s: a real exchange (the water takes much of the body's
+// momentum), and water plus body lose at most `limit` of the body's initial momentum.
+inline void check_momentum(const std::string& coupling, double limit) {
+  Simulation<2> sim(load_scene_text(momentum_scene("{ model: isph, spacing: 0.01 }", 0.1, coupling), "momentum.yaml"));
+  const auto& body = sim.bodies()->bodies()[0];
+  const Vec<2> p0 = body.mass * body.state.velocity.head<2>();
+  sim.run(nullptr);
+  const Vec<2> pb = body.mass * body.state.velocity.head<2>(), pw = water_momentum(sim);
+  INFO(coupling << ": body " << p0.transpose() << " -> " << pb.transpose() << ", water 0 -> " << pw.transpose()
+                << "; lost " << (pw + pb - p0).norm() / p0.norm() * 100 << " % of the body's");
+  CHECK((p0 - pb).norm() > 0.3 * p0.norm());
+  CHECK((pw + pb - p0).norm() < limit * p0.norm());
+}
+
 }  // namespace flotsam::cases

@@ -85,7 +85,7 @@ bodies:
   CHECK_THAT(error_of("  - { name: a, shape: { circle: 0.05 }, density: 500, position: [0.7, 0.2] }\n"),
              Catch::Contains("scene.yaml:9:65: bodies[0].position: component 0 (0.7 m) lies outside the tank"));
   CHECK_THAT(error_of("  - { name: a, shape: { circle: 0.05 }, density: 500, position: [0.2, 0.2], coupling: glue }\n"),
-             Catch::Contains("bodies[0].coupling: expected one of: bullet, bullet-explicit, koshizuka-oka, got 'glue'"));
+             Catch::Contains("bodies[0].coupling: expected one of: bullet, bullet-explicit, bullet-projected, koshizuka-oka, got 'glue'"));
 }
 
 // A circle of density ratio 1.5 released in a tank sinks to the floor, and Bullet's contact holds it at
@@ -283,10 +283,11 @@ double corner_depth(const Vec3& x, double a, double w, double h, const Vec3& X, 
   }
   return deepest;
 }
-Stack drop_stack(double tolerance = 1e-6) {
+Stack drop_stack(double tolerance = 1e-6, const std::string& coupling = "bullet") {
   const std::string text = fmt::format(R"(name: stack
 dimension: 2
 fluid: {{ model: isph, spacing: 0.02, pressure_poisson: {{ tolerance: {} }} }}
+coupling: {}
 time: {{ end: 1.2 }}
 tank: {{ size: [0.6, 1.0] }}
 water:
@@ -294,7 +295,7 @@ water:
 bodies:
   - {{ name: lower, shape: {{ rectangle: [0.16, 0.08] }}, density: 2000, position: [0.3, 0.12] }}
   - {{ name: upper, shape: {{ rectangle: [0.12, 0.06] }}, density: 2000, position: [0.31, 0.24] }}
-)", tolerance);
+)", tolerance, coupling);
   Simulation<2> sim(load_scene_text(text, "stack.yaml"));
   const auto& lower = sim.bodies()->bodies()[0];
   const auto& upper = sim.bodies()->bodies()[1];
@@ -326,6 +327,21 @@ TEST_CASE("two bodies dropped onto each other come to rest stacked", "[bodies][v
     CHECK(std::abs(s.lower_angle) < 0.01);              // flat
     CHECK(std::abs(s.lower_vy) < 0.005);
   }
+}
+
+// Solved in the projection, with walls and bodies met through Bullet's contacts only, the two come to rest
+// stacked and flat (measured at 0.9e-6: the upper box at 0.1100 m, at most 5.7 mm/s after 0.8 s).
+TEST_CASE("two bullet-projected bodies dropped onto each other come to rest stacked", "[bodies][projected][validation]") {
+  const Stack s = drop_stack(0.9e-6, "bullet-projected");
+  INFO("lower " << s.lower.transpose() << ", upper " << s.upper.transpose() << ", angles " << s.lower_angle << " "
+                << s.upper_angle << ", deepest corner " << s.deepest_corner << " m, energy gain " << s.energy_gain);
+  CHECK(s.deepest_corner < 0.005);
+  CHECK(s.lower.y() == Approx(0.04).margin(0.002));
+  CHECK(s.upper.y() == Approx(0.11).margin(0.002));  // on the lower box
+  CHECK(std::abs(s.lower_angle) < 0.01);
+  CHECK(std::abs(s.upper_angle) < 0.01);
+  CHECK(std::abs(s.lower_vy) < 0.005);
+  CHECK(std::abs(s.upper_vy) < 0.005);
 }
 
 // Known defect (mayfail): the upper box does not stay at rest on the lower one. Water between the two

@@ -196,15 +196,7 @@ TEST_CASE("the koshizuka-oka coupling is refused under WCSPH with file, line and
 // its 3.4 kg m/s to the water, and water plus body lose 0.70 % of the body's initial momentum (the Bullet
 // coupling, whose water and body take different forms of the pressure force, loses 4.2 % on 2 threads).
 TEST_CASE("water and a passive solid keep their total momentum to the gradient's accuracy", "[passive_solid]") {
-  Simulation<2> sim(load_scene_text(cases::momentum_scene("{ model: isph, spacing: 0.01 }", 0.1, "koshizuka-oka"), "momentum.yaml"));
-  const auto& body = sim.bodies()->bodies()[0];
-  const Vec<2> p0 = body.mass * body.state.velocity.head<2>();
-  sim.run(nullptr);
-  const Vec<2> pb = body.mass * body.state.velocity.head<2>(), pw = cases::water_momentum(sim);
-  INFO("body " << p0.transpose() << " -> " << pb.transpose() << ", water 0 -> " << pw.transpose() << "; lost "
-               << (pw + pb - p0).norm() / p0.norm() * 100 << " % of the body's");
-  CHECK((p0 - pb).norm() > 0.3 * p0.norm());
-  CHECK((pw + pb - p0).norm() < 0.02 * p0.norm());
+  cases::check_momentum("koshizuka-oka", 0.02);
 }
 
 // A run that goes unstable says where and why; a body's particle names its body.
