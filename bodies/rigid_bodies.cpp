@@ -214,7 +214,7 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
       b.state.position = in.position + in.orientation * mp.centre;  // the scene places the shape's centre
     }
     b.passive = in.coupling == "koshizuka-oka";
-    b.strong = in.coupling == "bullet";
+    b.strong = (in.coupling == "bullet" || in.coupling == "bullet-shell") && !in.projected;
     b.projected = in.projected;
     b.held = in.held_until > 0;
     if (in.obstacle) {

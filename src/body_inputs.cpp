@@ -39,8 +39,13 @@ RigidBodyInput rigid_body_input(const BodySpec& b) {
   return in;
 }
 
-bool solved_in_projection(const BodySpec& b) {
-  return b.coupling == "koshizuka-oka" || b.coupling == "bullet-projected";
+// A free Bullet body under ISPH is solved in the projection: one pressure solve a step, and its force is
+// the volume integral of the gradient the water takes (docs/coupling.md). A container (hollow), a jointed
+// body and one carrying a structure keep the strongly coupled shell, as `bullet-shell` asks for any body.
+bool solved_in_projection(const Scene& s, const BodySpec& b) {
+  if (b.coupling == "koshizuka-oka") return true;
+  return b.coupling == "bullet" && s.fluid.model == "isph" && b.shape != "container" && b.joint.kind == "none" &&
+         b.structure.mass == 0;
 }
 
 template <int Dim>
@@ -48,7 +53,7 @@ std::vector<RigidBodyInput> rigid_body_inputs(const Scene& s) {
   std::vector<RigidBodyInput> inputs;
   for (const auto& b : s.bodies) {
     inputs.push_back(rigid_body_input<Dim>(b));
-    inputs.back().projected = solved_in_projection(b);
+    inputs.back().projected = solved_in_projection(s, b);
   }
   for (const auto& b : s.obstacles) inputs.push_back(rigid_body_input<Dim>(b));
   return inputs;

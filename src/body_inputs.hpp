@@ -10,9 +10,9 @@ namespace flotsam {
 
 template <int Dim>
 RigidBodyInput rigid_body_input(const BodySpec& b);
-// Whether a body is solved as fluid of its density in the projection, filled with particles:
-// koshizuka-oka and bullet-projected (RigidBodyInput::projected).
-bool solved_in_projection(const BodySpec& b);
+// Whether a body is solved as fluid of its density in the projection, filled with particles: a
+// koshizuka-oka body, and under ISPH a free bullet body (RigidBodyInput::projected).
+bool solved_in_projection(const Scene& s, const BodySpec& b);
 // The bodies, then the obstacles (which keep the indices after the bodies')
 template <int Dim>
 std::vector<RigidBodyInput> rigid_body_inputs(const Scene& s);

@@ -26,7 +26,7 @@ constexpr double program_bytes = 40e6;  // the program and its libraries, no par
 // A body's particles: a shell one kernel support deep inside its bounding box (filled for a body solved
 // in the projection), an upper bound of what sample_body takes.
 template <int Dim>
-double body_particles(const BodySpec& b, double dx, double support) {
+double body_particles(const Scene& s, const BodySpec& b, double dx, double support) {
   Eigen::Matrix<double, Dim, 1> half;
   if (b.mesh) {
     Eigen::Vector3d lo, hi;
@@ -40,7 +40,7 @@ double body_particles(const BodySpec& b, double dx, double support) {
     outer *= 2 * half[d] / dx + 1;
     inner *= std::max(0.0, (2 * half[d] - 2 * support) / dx);
   }
-  return solved_in_projection(b) ? outer : outer - inner;
+  return solved_in_projection(s, b) ? outer : outer - inner;
 }
 }  // namespace
 
@@ -98,7 +98,7 @@ RunSize estimate_run_size(const Scene& s) {
   }
   for (const auto* list : {&s.bodies, &s.obstacles})
     for (const auto& b : *list)
-      r.body += dim == 2 ? body_particles<2>(b, dx, support) : body_particles<3>(b, dx, support);
+      r.body += dim == 2 ? body_particles<2>(s, b, dx, support) : body_particles<3>(s, b, dx, support);
   r.memory = program_bytes + bytes_per_particle(s) * r.particles();
   r.output = least_output_bytes(s, r.particles(), s.bodies.size());
   return r;

@@ -739,7 +739,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
   }
 
   // bodies
-  s.coupling = choice(top, "coupling", {"bullet", "bullet-explicit", "bullet-projected", "koshizuka-oka"}, "bullet");
+  s.coupling = choice(top, "coupling", {"bullet", "bullet-explicit", "bullet-shell", "koshizuka-oka"}, "bullet");
   s.coupling_tolerance = number(top, "coupling_tolerance", "the strong coupling's residual, in units of |g|", {0.0, 1.0, true, false}, 1e-3);
   s.coupling_iterations = integer(top, "coupling_iterations", "the strong coupling's sub-iteration limit", 1, 1000, 30);
   s.depth = number(top, "depth", "the depth of a 2D scene (m)", positive, 1.0);
@@ -804,23 +804,18 @@ Scene parse(const YAML::Node& root, const Context& c) {
       } else {
         m["joint"];
       }
-      b.coupling = choice(m, "coupling", {"bullet", "bullet-explicit", "bullet-projected", "koshizuka-oka"}, s.coupling);
-      const bool in_projection = b.coupling == "koshizuka-oka" || b.coupling == "bullet-projected";
+      b.coupling = choice(m, "coupling", {"bullet", "bullet-explicit", "bullet-shell", "koshizuka-oka"}, s.coupling);
       const YAML::Node coupling_node = m.has("coupling") ? m.node()["coupling"] : top.node()["coupling"];
       const std::string coupling_key = m.has("coupling") ? p + ".coupling" : "coupling";
-      if (b.coupling == "bullet-projected" && (b.joint.kind != "none" || b.structure.mass > 0 || b.shape == "container"))
-        fail(c, coupling_node, coupling_key,
-             fmt::format("a bullet-projected body is filled with particles of its own density and moves freely: {} needs "
-                         "coupling bullet", b.shape == "container" ? "a container" : b.joint.kind != "none" ? "a joint" : "a structure"));
       if (b.joint.kind != "none" && b.coupling == "koshizuka-oka")
         fail(c, m.node()["joint"], p + ".joint", "a joint is a Bullet constraint: the body needs coupling bullet or bullet-explicit");
       if (b.coupling == "koshizuka-oka" && (b.structure.mass > 0 || b.held_until > 0))
         fail(c, m.node()[b.structure.mass > 0 ? "structure" : "held_until"], p + (b.structure.mass > 0 ? ".structure" : ".held_until"),
              "a koshizuka-oka body is its particles, of one density, and moves with the water: a structure or a stop "
              "needs coupling bullet or bullet-explicit");
-      if (in_projection && s.fluid.model != "isph")
+      if (b.coupling == "koshizuka-oka" && s.fluid.model != "isph")
         fail(c, coupling_node, coupling_key,
-             "the " + b.coupling + " coupling solves the body's particles in the pressure projection: it needs "
+             "the koshizuka-oka coupling solves the body's particles in the pressure projection: it needs "
              "fluid.model: isph (under wcsph use bullet or bullet-explicit)");
       require_shape_in_tank(c, m, p, s, b);
       m.finish();

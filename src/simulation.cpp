@@ -155,7 +155,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
   const bool bullet = bodies_ && bodies_->has_bullet();
   if (scene.fluid.model == "wcsph") {
     if (bodies_ && (bodies_->any_passive() || bodies_->any_projected()))  // the scene's validation says so first, with the file and line
-      throw std::runtime_error("the koshizuka-oka and bullet-projected couplings need fluid.model: isph");
+      throw std::runtime_error("the koshizuka-oka coupling and a body solved in the projection need fluid.model: isph");
     WcsphParameters<Dim> par;
     par.eos = {rho0, scene.fluid.wcsph.sound_speed, 7.0};
     par.nu = scene.fluid.viscosity;
@@ -728,9 +728,9 @@ void Simulation<Dim>::watch_energy() {
     culprit += fmt::format(", body '{}' the most of the bodies, {:.4g} J", body.input.name, most);
     if (scene_.fluid.model == "isph")
       advice = body.passive     ? "coupling: bullet for it, "
-               : body.projected ? "coupling: bullet (strong) for it, "
-               : body.strong    ? "coupling: bullet-projected or a finer fluid.spacing for it, "
-                                : "coupling: bullet (strong) for it, ";
+               : body.projected ? "coupling: bullet-shell for it, "
+               : body.strong    ? "coupling: koshizuka-oka or a finer fluid.spacing for it, "
+                                : "coupling: bullet for it, ";
   }
   throw std::runtime_error(fmt::format(
       "unstable at step {}, t = {:.6g} s: the water's and bodies' energy grew by {:.3g} % of the {:.4g} J they "

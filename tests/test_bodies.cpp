@@ -85,7 +85,7 @@ bodies:
   CHECK_THAT(error_of("  - { name: a, shape: { circle: 0.05 }, density: 500, position: [0.7, 0.2] }\n"),
              Catch::Contains("scene.yaml:9:65: bodies[0].position: component 0 (0.7 m) lies outside the tank"));
   CHECK_THAT(error_of("  - { name: a, shape: { circle: 0.05 }, density: 500, position: [0.2, 0.2], coupling: glue }\n"),
-             Catch::Contains("bodies[0].coupling: expected one of: bullet, bullet-explicit, bullet-projected, koshizuka-oka, got 'glue'"));
+             Catch::Contains("bodies[0].coupling: expected one of: bullet, bullet-explicit, bullet-shell, koshizuka-oka, got 'glue'"));
 }
 
 // A circle of density ratio 1.5 released in a tank sinks to the floor, and Bullet's contact holds it at
@@ -205,6 +205,7 @@ tank: { size: [0.6, 0.5] }
 water:
   - box: { min: [0, 0], max: [0.6, 0.3] }
 coupling_iterations: 1
+coupling: bullet-shell
 bodies:
   - { name: box, shape: { rectangle: [0.2, 0.1] }, density: 500, position: [0.3, 0.35] }
 )";
@@ -283,7 +284,7 @@ double corner_depth(const Vec3& x, double a, double w, double h, const Vec3& X, 
   }
   return deepest;
 }
-Stack drop_stack(double tolerance = 1e-6, const std::string& coupling = "bullet") {
+Stack drop_stack(double tolerance = 1e-6, const std::string& coupling = "bullet-shell") {
   const std::string text = fmt::format(R"(name: stack
 dimension: 2
 fluid: {{ model: isph, spacing: 0.02, pressure_poisson: {{ tolerance: {} }} }}
@@ -331,8 +332,8 @@ TEST_CASE("two bodies dropped onto each other come to rest stacked", "[bodies][v
 
 // Solved in the projection, with walls and bodies met through Bullet's contacts only, the two come to rest
 // stacked and flat (measured at 0.9e-6: the upper box at 0.1100 m, at most 5.7 mm/s after 0.8 s).
-TEST_CASE("two bullet-projected bodies dropped onto each other come to rest stacked", "[bodies][projected][validation]") {
-  const Stack s = drop_stack(0.9e-6, "bullet-projected");
+TEST_CASE("two bodies solved in the projection, dropped onto each other, come to rest stacked", "[bodies][projected][validation]") {
+  const Stack s = drop_stack(0.9e-6, "bullet");
   INFO("lower " << s.lower.transpose() << ", upper " << s.upper.transpose() << ", angles " << s.lower_angle << " "
                 << s.upper_angle << ", deepest corner " << s.deepest_corner << " m, energy gain " << s.energy_gain);
   CHECK(s.deepest_corner < 0.005);
@@ -373,8 +374,8 @@ TEST_CASE("the upper of two stacked bodies stays at rest on the lower one", "[bo
 // slope of the body's velocity over the first 10 ms (10 steps). With the strong coupling (the default)
 // it holds for s = 1.5 and for s = 0.5, where the explicit hand-off blows up (docs/validation.md).
 // The case itself is tests/rigid_body_cases.hpp's, shared with the passive solid.
-TEST_CASE("release from rest of a heavy circle, strong coupling", "[bodies][validation]") { cases::check_release(1.5, "bullet"); }
-TEST_CASE("release from rest of a light circle, strong coupling", "[bodies][validation]") { cases::check_release(0.5, "bullet"); }
+TEST_CASE("release from rest of a heavy circle, strongly coupled shell", "[bodies][validation]") { cases::check_release(1.5, "bullet-shell"); }
+TEST_CASE("release from rest of a light circle, strongly coupled shell", "[bodies][validation]") { cases::check_release(0.5, "bullet-shell"); }
 
 // Water and a body exchange momentum exactly under WCSPH, whose pair terms are symmetric: a circle moving
 // through a free blob of water (no walls, no gravity) with Bullet integrating it; the total momentum of
@@ -403,7 +404,7 @@ TEST_CASE("water and a body keep their total momentum, WCSPH", "[bodies][wcsph]"
 // surface pressure, with which the total was 4.3 %; 4.2 % on 2 threads with this build). Without gravity the strong
 // coupling's tolerance is in units of the standard gravity (with |g| = 0 it never converged).
 TEST_CASE("water and a body keep their total momentum to the gradient's accuracy, ISPH", "[bodies]") {
-  Simulation<2> sim(load_scene_text(cases::momentum_scene("{ model: isph, spacing: 0.01 }", 0.1, "bullet"), "momentum.yaml"));
+  Simulation<2> sim(load_scene_text(cases::momentum_scene("{ model: isph, spacing: 0.01 }", 0.1, "bullet-shell"), "momentum.yaml"));
   const auto& body = sim.bodies()->bodies()[0];
   const Vec<2> p0 = body.mass * body.state.velocity.head<2>();
   sim.run(nullptr);
@@ -427,7 +428,7 @@ tank: { size: [0.5, 0.5, 0.5] }
 water:
   - box: { min: [0, 0, 0], max: [0.5, 0.5, 0.3] }
 bodies:
-  - { name: box, shape: { box: [0.1, 0.1, 0.1] }, density: 50, position: [0.25, 0.25, 0.3] }
+  - { name: box, shape: { box: [0.1, 0.1, 0.1] }, density: 50, position: [0.25, 0.25, 0.3], coupling: bullet-shell }
 )";
   // Released at half its height in the water, ten times its weight in buoyancy throws it out at
   // 1.3 m/s; the exit sets it turning (up to 93 rad/s for a few steps at 0.015 s, five particles across

@@ -152,7 +152,7 @@ TEST_CASE("HDF5 output layout and XDMF sidecar", "[output]") {
 }
 
 // A run with a body and a probe: /bodies/<name> with a row per step and at t = 0, its attributes, the
-// body index of each particle in the frames, the probe's series and the coupling statistics.
+// body index of each particle in the frames, the probe's series and the strong coupling's statistics.
 TEST_CASE("HDF5 output of bodies and probes", "[output][bodies]") {
   const std::string path = output_file("bodies.h5");
   const char* text = R"(name: out
@@ -163,7 +163,7 @@ tank: { size: [0.6, 0.6] }
 water:
   - box: { min: [0, 0], max: [0.6, 0.4] }
 bodies:
-  - { name: c, shape: { circle: 0.05 }, density: 1500, position: [0.3, 0.2] }
+  - { name: c, shape: { circle: 0.05 }, density: 1500, position: [0.3, 0.2], coupling: bullet-shell }
 probes:
   - { name: floor, kind: pressure, position: [0.3, 0] }
 output: { every: 0.005 }
@@ -178,7 +178,7 @@ output: { every: 0.005 }
   }
   H5::H5File f(path, H5F_ACC_RDONLY);
   H5::Group g = f.openGroup("/bodies/c");
-  CHECK(string_attribute(g, "coupling") == "bullet");
+  CHECK(string_attribute(g, "coupling") == "bullet-shell");
   CHECK(string_attribute(g, "shape") == "circle: [0.05] (radius)");
   double mass = 0;
   g.openAttribute("mass").read(H5::PredType::NATIVE_DOUBLE, &mass);
@@ -217,7 +217,7 @@ tank: { size: [0.6, 0.6] }
 water:
   - box: { min: [0, 0], max: [0.6, 0.4] }
 bodies:
-  - { name: c, shape: { circle: 0.05 }, density: 1500, position: [0.2, 0.2] }
+  - { name: c, shape: { circle: 0.05 }, density: 1500, position: [0.2, 0.2], coupling: bullet-shell }
 obstacles:
   - { name: pier, shape: { rectangle: [0.06, 0.3] }, position: [0.45, 0.15] }
 probes:

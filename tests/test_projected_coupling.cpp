@@ -1,6 +1,6 @@
-// The bullet-projected coupling: a Bullet body filled with particles that the ISPH projection solves as
-// fluid of the body's density; their change over the step, beyond gravity, is the water's force on the
-// body, which Bullet integrates with its contacts (bodies/rigid_bodies.hpp, docs/coupling.md).
+// The bullet coupling of a free body under ISPH: a Bullet body filled with particles that the projection
+// solves as fluid of the body's density; their change over the step, beyond gravity, is the water's force
+// on the body, which Bullet integrates with its contacts (bodies/rigid_bodies.hpp, docs/coupling.md).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -12,15 +12,15 @@
 
 using namespace flotsam;
 
-TEST_CASE("release from rest of a heavy circle, bullet-projected", "[bodies][projected][validation]") { cases::check_release(1.5, "bullet-projected"); }
-TEST_CASE("release from rest of a light circle, bullet-projected", "[bodies][projected][validation]") { cases::check_release(0.5, "bullet-projected"); }
+TEST_CASE("release from rest of a heavy circle, solved in the projection", "[bodies][projected][validation]") { cases::check_release(1.5, "bullet"); }
+TEST_CASE("release from rest of a light circle, solved in the projection", "[bodies][projected][validation]") { cases::check_release(0.5, "bullet"); }
 
 // The force is the volume integral of the pressure gradient over the body, the same corrected gradient
 // the water takes, so a body held in still water feels its buoyancy whatever gap the water keeps from its
 // particles. (The strongly coupled shell's pair sum read 23 % high on this block at dx = 1 mm:
 // docs/coupling.md.) The 49 x 24 mm block of density 800 held at mid-depth in 52 mm of water, dx 2 mm;
 // the mean force over 0.02-0.05 s, after the start from zero pressure.
-TEST_CASE("a held bullet-projected block in still water feels its buoyancy", "[bodies][projected][validation]") {
+TEST_CASE("a held block solved in the projection feels its buoyancy in still water", "[bodies][projected][validation]") {
   const char* text = R"(name: held
 dimension: 2
 fluid: { model: isph, spacing: 0.002 }
@@ -29,7 +29,7 @@ tank: { size: [0.2, 0.08] }
 water:
   - box: { min: [0, 0], max: [0.2, 0.052] }
 bodies:
-  - { name: block, shape: { rectangle: [0.048, 0.024] }, density: 800, position: [0.1, 0.026], held_until: 1, coupling: bullet-projected }
+  - { name: block, shape: { rectangle: [0.048, 0.024] }, density: 800, position: [0.1, 0.026], held_until: 1 }
 )";
   Simulation<2> sim(load_scene_text(text, "held.yaml"));
   const auto& block = sim.bodies()->bodies()[0];
@@ -49,10 +49,9 @@ bodies:
 // Walls and other bodies meet a rigid particle through Bullet's contacts only: a steel slab resting on the
 // floor takes its submerged weight on its contacts (through the pressure, it took none, had no friction
 // and slid), and stays where it is (scenes/stability/heavy_resting_2d.yaml, 1 s).
-TEST_CASE("a bullet-projected slab resting on the floor stands on its contacts", "[bodies][projected]") {
+TEST_CASE("a slab solved in the projection, resting on the floor, stands on its contacts", "[bodies][projected]") {
   Scene scene = load_scene(std::string(FLOTSAM_SOURCE_DIR) + "/scenes/stability/heavy_resting_2d.yaml");
   scene.time.end = 1.0;
-  scene.bodies[0].coupling = "bullet-projected";
   Simulation<2> sim(scene);
   const auto& slab = sim.bodies()->bodies()[0];
   const Vec3 start = slab.state.position;
@@ -72,20 +71,27 @@ TEST_CASE("a bullet-projected slab resting on the floor stands on its contacts",
 // Water and the body exchange momentum through the projection, as with the passive solid: the total is
 // kept to the corrected gradient's accuracy (the blob of tests/test_bodies.cpp, 0.1 s).
 // (measured 0.69 % in 0.1 s, as the passive solid's: the same projection)
-TEST_CASE("water and a bullet-projected body keep their total momentum to the gradient's accuracy", "[bodies][projected]") {
-  cases::check_momentum("bullet-projected", 0.02);
+TEST_CASE("water and a body solved in the projection keep their total momentum to the gradient's accuracy", "[bodies][projected]") {
+  cases::check_momentum("bullet", 0.02);
 }
 
-TEST_CASE("the bullet-projected coupling is refused under WCSPH and for a jointed body, with file, line and key", "[bodies][projected][scene]") {
-  const std::string head = "name: x\ndimension: 2\nfluid: { model: FLUID, spacing: 0.01 }\ntime: { end: 0.1 }\n"
+// Under WCSPH a bullet body is the shell, and so is a jointed one or one with a structure under ISPH; the
+// free one is filled; bullet-shell asks for the shell.
+TEST_CASE("which bullet bodies are solved in the projection", "[bodies][projected]") {
+  const std::string head = "name: x\ndimension: 2\nfluid: { model: FLUID, spacing: 0.02 }\ntime: { end: 0.1 }\n"
                            "tank: { size: [0.6, 0.5] }\nwater:\n  - box: { min: [0, 0], max: [0.6, 0.3] }\nbodies:\n";
-  auto scene = [&](const std::string& fluid, const std::string& extra) {
+  auto kinds = [&](const std::string& fluid, const std::string& extra) {
     std::string s = head;
     s.replace(s.find("FLUID"), 5, fluid);
-    return s + "  - { name: b, shape: { circle: 0.05 }, density: 500, position: [0.3, 0.3], coupling: bullet-projected" + extra + " }\n";
+    Simulation<2> sim(load_scene_text(s + "  - { name: b, shape: { circle: 0.06 }, density: 500, position: [0.3, 0.3]" + extra + " }\n", "k.yaml"));
+    const auto& p = sim.particles();
+    return std::pair{p.count(ParticleKind::rigid), p.count(ParticleKind::body)};
   };
-  CHECK_THROWS_WITH(load_scene_text(scene("wcsph", ""), "p.yaml"),
-                    Catch::Contains("p.yaml:9:") && Catch::Contains("bodies[0].coupling") && Catch::Contains("fluid.model: isph"));
-  CHECK_THROWS_WITH(load_scene_text(scene("isph", ", joint: { kind: hinge, pivot: [0.3, 0.4] }"), "p.yaml"),
-                    Catch::Contains("p.yaml:9:") && Catch::Contains("bodies[0].coupling") && Catch::Contains("a joint needs coupling bullet"));
+  CHECK(kinds("isph", "").first > 0);
+  CHECK(kinds("isph", "").second == 0);
+  CHECK(kinds("isph", ", coupling: bullet-shell").first == 0);
+  CHECK(kinds("isph", ", joint: { kind: hinge, pivot: [0.3, 0.4] }").first == 0);
+  CHECK(kinds("isph", ", structure: { mass: 2, center_of_mass: [0, 0.1] }").first == 0);
+  CHECK(kinds("wcsph", "").first == 0);
+  CHECK(kinds("wcsph", "").second > 0);
 }

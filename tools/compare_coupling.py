@@ -2,7 +2,7 @@
 """Run one scene under each coupling model and compare the bodies' trajectories.
 
 usage: compare_coupling.py SCENE [--out DIR] [--flotsam PATH] [--threads N]
-                           [--couplings bullet,bullet-explicit,koshizuka-oka] [--set KEY=VALUE ...]
+                           [--couplings bullet,bullet-shell,bullet-explicit,koshizuka-oka] [--set KEY=VALUE ...]
 
 Each run is `flotsam run SCENE --set coupling=C` (the scene-level default; a body that names its own
 coupling keeps it, and the table says so). The first coupling is the reference: the others' trajectories
@@ -85,7 +85,7 @@ def main():
     ap.add_argument("--out", default="coupling-comparison")
     ap.add_argument("--flotsam", default=os.path.join(os.path.dirname(__file__), "..", "build", "src", "flotsam"))
     ap.add_argument("--threads", type=int, default=0)
-    ap.add_argument("--couplings", default="bullet,bullet-explicit,koshizuka-oka")
+    ap.add_argument("--couplings", default="bullet,bullet-shell,bullet-explicit,koshizuka-oka")
     ap.add_argument("--set", dest="sets", action="append", default=[], help="passed to flotsam run")
     a = ap.parse_args()
     couplings = a.couplings.split(",")

@@ -32,7 +32,7 @@ def frame_data(f, name, color):
         c, label = fr["pressure"], "pressure (Pa)"
     else:
         c, label = np.linalg.norm(fr["velocity"], axis=1), "speed (m/s)"
-    water, wall, body = kind == 0, kind == 1, (kind == 2) | (kind == 3)  # 3: a passive solid's particles
+    water, wall, body = kind == 0, kind == 1, kind >= 2  # 2 a shell, 3 a passive solid, 4 a body solved in the projection
     obstacle = np.zeros(len(x), dtype=bool)
     if "obstacles" in f and "body" in fr:  # an obstacle's particles carry its index after the bodies'
         index = fr["body"]

@@ -75,9 +75,9 @@ view = GetActiveViewOrCreate('RenderView')
 view.ViewSize = [1280, 720]
 view.UseColorPaletteForBackground = 0
 view.Background = [1, 1, 1]
-# the water coloured, the bodies and obstacles brown, the tank's walls left out (kind: 0 water, 2 body)
+# the water coloured, the bodies and obstacles brown, the tank's walls left out (kind: 0 water, 2-4 bodies)
 water = Threshold(Input=reader, Scalars=['POINTS', 'kind'], LowerThreshold=0, UpperThreshold=0)
-bodies = Threshold(Input=reader, Scalars=['POINTS', 'kind'], LowerThreshold=2, UpperThreshold=2)
+bodies = Threshold(Input=reader, Scalars=['POINTS', 'kind'], LowerThreshold=2, UpperThreshold=4)
 display = Show(water, view)
 display.SetRepresentationType('Points')
 display.PointSize = 2

@@ -47,7 +47,7 @@ CASES = [
     ("3D: impact at 10 m/s", "impact_3d.yaml", []),
 ]
 MODELS = ["isph", "wcsph"]
-COUPLINGS = ["bullet", "bullet-explicit", "koshizuka-oka"]
+COUPLINGS = ["bullet", "bullet-shell", "bullet-explicit", "koshizuka-oka"]
 
 # What a user can change, by cause of the stop.
 ADVICE = {
@@ -55,9 +55,9 @@ ADVICE = {
     "non-finite value": "a smaller `time.cfl`; for a light body, `coupling: bullet`",
     "left the domain": "a smaller `time.cfl` (`fluid.wcsph.cfl`); more `tank.wall_layers`; ISPH for a heavy body "
                        "landing on the floor",
-    "energy growth": "for a body lighter than the water it moves, ISPH with `coupling: bullet` (strong) in 2D or "
-                     "`koshizuka-oka` in 3D; for one much heavier than water landing on the floor, a Bullet "
-                     "coupling (the passive solid has no contacts); a smaller `time.cfl`",
+    "energy growth": "for a body lighter than the water it moves, ISPH with `coupling: bullet`; for one much "
+                     "heavier than water landing on the floor, a Bullet coupling (the passive solid has no "
+                     "contacts); a smaller `time.cfl`",
     "pressure solve": "`fluid.pressure_poisson.max_iterations`, or `solver: cholmod`",
     "coupling diverged": "`coupling: bullet-explicit` for that body, or a finer `fluid.spacing`",
     "timed out": "(the suite's time limit per run)",
