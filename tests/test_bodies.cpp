@@ -332,7 +332,7 @@ TEST_CASE("two bodies dropped onto each other come to rest stacked", "[bodies][v
 
 // Solved in the projection, with walls and bodies met through Bullet's contacts only, the two come to rest
 // stacked and flat (measured at 0.9e-6: the upper box at 0.1100 m, at most 5.7 mm/s after 0.8 s).
-TEST_CASE("two bodies solved in the projection, dropped onto each other, come to rest stacked", "[bodies][projected][validation]") {
+TEST_CASE("two bodies dropped onto each other come to rest stacked, solved in the projection", "[bodies][projected][validation]") {
   const Stack s = drop_stack(0.9e-6, "bullet");
   INFO("lower " << s.lower.transpose() << ", upper " << s.upper.transpose() << ", angles " << s.lower_angle << " "
                 << s.upper_angle << ", deepest corner " << s.deepest_corner << " m, energy gain " << s.energy_gain);
