@@ -245,8 +245,11 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
     // a passive solid is fluid to the projection all through: filled, not a shell
     sample_body(b.shape, dx_, b.projected ? std::numeric_limits<double>::infinity() : support, samples[k], normals[k]);
     if (!b.projected) continue;
-    if (!b.passive) {  // Bullet's: its centre and inertia are the shape's
-      b.solid_density = b.mass / static_cast<double>(samples[k].size()) / (std::pow(dx_, Dim) * (Dim == 2 ? depth_ : 1.0));
+    if (!b.passive) {
+      // Bullet's: its centre and inertia are the shape's, and its particles carry the body's density, so
+      // that its force, (M / N) sum of their accelerations, is the gradient's integral over the shape's
+      // volume, not the particles' (a 0.12 m cube at dx 0.014 m is 9^3 particles, 16 % more volume).
+      b.solid_density = b.mass / b.volume;
       continue;
     }
     // Its centre is its particles' centroid (where the rigid projection's angular momentum is taken);
