@@ -3,7 +3,7 @@
 # radius over 5, 10 and 20 (docs/accuracy.md). flotsam study scenes/studies/release_2d.yaml
 scene: ../release_2d.yaml
 grid:
-  coupling: [bullet, bullet-explicit, koshizuka-oka]
+  coupling: [bullet, bullet-shell, bullet-explicit, koshizuka-oka]
   fluid.spacing: [0.01, 0.005, 0.0025]
 threads: 1
 parallel: 2
