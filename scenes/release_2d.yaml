@@ -17,5 +17,5 @@ validation:
     quantity: { body: circle, value: velocity, component: y }
     reference: { formula: -g * (1.5 - 1) / (1.5 + 1) * t }
     window: [0.002, 0.02]
-    tolerance: 0.10   # measured 7.2 %
+    tolerance: 0.03   # measured 1.38 % (1.33 % at dx 0.005, 1.34 % at 0.0025: the walls' share of the added mass); bullet-shell 7.2 %
 output: { file: release-2d.h5, every: 0.005 }

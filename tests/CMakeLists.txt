@@ -30,6 +30,10 @@ add_test(NAME run_reports_a_failed_validation COMMAND flotsam ${failing_release}
 set_tests_properties(run_reports_a_failed_validation PROPERTIES PASS_REGULAR_EXPRESSION "velocity .* above 0.1 %: FAILED")
 string(REPLACE ";" " " failing_release_args "${failing_release}")
 add_test(NAME run_exits_4_on_a_failed_validation COMMAND sh -c "\"$<TARGET_FILE:flotsam>\" ${failing_release_args} -o ${CMAKE_CURRENT_BINARY_DIR}/release_failed_2.h5 --overwrite > /dev/null; test $? -eq 4")
+# The release of a circle solved in the projection is within 3 % of the ideal fluid at R/10 (docs/accuracy.md).
+add_test(NAME release_within_three_percent_at_r10 COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/release_2d.yaml --threads 1
+  --set fluid.spacing=0.005 -o ${CMAKE_CURRENT_BINARY_DIR}/release_r10.h5 --overwrite)
+set_tests_properties(release_within_three_percent_at_r10 PROPERTIES PASS_REGULAR_EXPRESSION "rms error within 3 %: passed")
 add_test(NAME check_rejects_bad_scene COMMAND flotsam check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scene.yaml)
 set_tests_properties(check_rejects_bad_scene PROPERTIES WILL_FAIL TRUE)
 add_test(NAME check_names_line_of_bad_key COMMAND flotsam check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scene.yaml)
