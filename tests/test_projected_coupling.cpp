@@ -74,7 +74,7 @@ TEST_CASE("a slab solved in the projection, resting on the floor, stands on its 
 
 // Water and the body exchange momentum through the projection, as with the passive solid: the total is
 // kept to the corrected gradient's accuracy (the blob of tests/test_bodies.cpp, 0.1 s).
-// (measured 0.69 % in 0.1 s, as the passive solid's: the same projection)
+// (measured 0.69 % in 0.1 s on 2 threads, as the passive solid's, the same projection; 1.01 % on 1 thread)
 TEST_CASE("water and a body solved in the projection keep their total momentum to the gradient's accuracy", "[bodies][projected]") {
   cases::check_momentum("bullet", 0.02);
 }
