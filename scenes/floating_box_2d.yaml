@@ -36,5 +36,5 @@ validation:
     quantity: { draft: box, levels: [level_left, level_right] }
     reference: { formula: '0.05' }      # Archimedes: density ratio 0.5 times the box's 0.1 m height
     window: [3.0, 6.0]
-    tolerance: 0.10   # rms of the draft over 0.05 m; measured 6.7 % (the box heaves by a few mm; the mean is within 5 %)
+    tolerance: 0.10   # rms of the draft over 0.05 m; measured 4.1 % (bullet-shell 6.7 %: the box heaves by a few mm; the mean is within 5 %)
 output: { file: floating-box-2d.h5, every: 0.05 }
