@@ -2,8 +2,8 @@
 # of a 0.72 m wide flume, hit by a dam-break flow 0.39 m deep released 1.70 m upstream of them. In the
 # published experiment of this set-up the stack topples and the top cube reaches the bed within about
 # 0.5 s of the flow's arrival. Here (issue 33's session) the flow arrives at 0.6 s, and the three slide
-# 0.39-0.43 m together by 1.8 s, the top cube's centre still at 0.375 m: not yet reproduced
-# (docs/coupling.md).
+# 0.39-0.43 m together by 1.8 s (0.48 m at dx 0.015 m), the top cube's centre still at 0.375 m: not yet
+# reproduced (docs/validation.md; the 2D stack of scenes/debris_stack_2d.yaml topples).
 name: debris-stack-3d
 dimension: 3
 fluid: { model: isph, spacing: 0.03 }

@@ -35,9 +35,10 @@ void print_plan(const Simulation<Dim>& sim) {
     fmt::print("tank: [{:.6g}] m, the scene's [{:.6g}] m rounded to whole spacings of {:.6g} m\n",
                fmt::join(sim.tank_size().data(), sim.tank_size().data() + Dim, ", "), fmt::join(scene_size, ", "),
                sim.scene().fluid.spacing);
-  fmt::print("particles: {} water, {} wall, {} body, {} solid ({} in all); h = {:.6g} m\n", p.count(ParticleKind::water),
-             p.count(ParticleKind::wall), p.count(ParticleKind::body), p.count(ParticleKind::solid), p.size(),
-             sim.smoothing_length());
+  fmt::print("particles: {} water, {} wall, {} body (shells and obstacles), {} solid (koshizuka-oka), {} rigid (bodies "
+             "solved in the projection) ({} in all); h = {:.6g} m\n",
+             p.count(ParticleKind::water), p.count(ParticleKind::wall), p.count(ParticleKind::body),
+             p.count(ParticleKind::solid), p.count(ParticleKind::rigid), p.size(), sim.smoothing_length());
   if (const auto* b = sim.bodies()) {
     for (const auto& body : b->bodies()) {
       if (body.input.obstacle) {

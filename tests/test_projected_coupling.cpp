@@ -99,3 +99,18 @@ TEST_CASE("which bullet bodies are solved in the projection", "[bodies][projecte
   CHECK(kinds("wcsph", "").first == 0);
   CHECK(kinds("wcsph", "").second > 0);
 }
+
+// Issue 33's debris stack in 2D (scenes/debris_stack_2d.yaml at dx 0.03 m, to 1.2 s): the flow arrives at
+// about 0.65 s and pushes the bottom square out; the two above fall, the top one from 0.375 m to the bed
+// (measured 0.104-0.114 m at 1.2 s over threads and tolerances, 0.087-0.106 m at dx 0.015 m, where the
+// strongly coupled shell slides the three together and the top one stays at 0.375 m: docs/validation.md).
+TEST_CASE("a stack of three squares hit by a flood topples", "[bodies][projected][validation]") {
+  Scene scene = load_scene(std::string(FLOTSAM_SOURCE_DIR) + "/scenes/debris_stack_2d.yaml");
+  scene.fluid.spacing = 0.03;
+  scene.time.end = 1.2;
+  Simulation<2> sim(scene);
+  sim.run(nullptr);
+  const auto& top = sim.bodies()->bodies()[2];
+  INFO("the top square's centre at 1.2 s: " << top.state.position.transpose());
+  CHECK(top.state.position.y() < 0.16);
+}
