@@ -248,7 +248,7 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
     if (!b.passive) {
       // Bullet's: its centre and inertia are the shape's, and its particles carry the body's density, so
       // that its force, (M / N) sum of their accelerations, is the gradient's integral over the shape's
-      // volume, not the particles' (a 0.12 m cube at dx 0.014 m is 9^3 particles, 16 % more volume).
+      // volume, not the particles' (which may be larger: docs/methods.md).
       b.solid_density = b.mass / b.volume;
       continue;
     }

@@ -75,10 +75,10 @@ struct RigidBody {
   std::vector<Vec3> contact_by_body;                 // an obstacle: each body's contact force on it, last step
   // The acceleration the pressure solve sees the body with (strong coupling: the converged one).
   Vec3 acceleration = Vec3::Zero(), angular_acceleration = Vec3::Zero();
-  bool strong = true;    // coupling bullet (strong) or bullet-explicit
+  bool strong = true;    // a strongly coupled shell (bullet-shell, and bullet where not projected), else explicit
   bool passive = false;  // coupling koshizuka-oka
-  // Its particles are fluid to the projection, of the body's density (koshizuka-oka, and a projected
-  // Bullet body): filled, kind solid.
+  // Its particles are fluid to the projection, of the body's density: filled, kind solid (koshizuka-oka)
+  // or rigid (a Bullet body).
   bool projected = false;
   bool held = false;     // held where it started (input.held_until not yet reached)
   int bullet = -1;       // the body's index in the Bullet world (-1: passive); an obstacle's among its statics

@@ -214,8 +214,8 @@ void Isph<Dim>::advance(double dt) {
       });
     }
   }
-  // A passive solid's particles take the projected velocity too (their body then makes it rigid and moves
-  // them: bodies/passive_solid.hpp); being fluid to the projection, they are not walls to the water here.
+  // A solid's particles (kinds solid and rigid) take the projected velocity too (their body then makes it
+  // rigid, or Bullet moves it); being fluid to the projection, they are not walls to the water here.
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!is_fluid(p_.kind[i])) continue;

@@ -42,8 +42,8 @@ inline double laplacian_weight(const Kernel<Dim>& k, double volume, double r) {
 }
 
 // The pair weight of the variable-density pressure Laplacian rho0 div(grad P / rho): 2 rho0 / (rho_i + rho_j)
-// with the material densities; 1 between water, walls and Bullet bodies, so only pairs with a passive
-// solid's particle differ. Symmetric: the pressure system stays symmetric positive definite.
+// with the material densities; 1 between water, walls and shells, so only pairs with a solid's particle
+// (kind solid or rigid) differ. Symmetric: the pressure system stays symmetric positive definite.
 template <int Dim>
 inline double density_weight(const Particles<Dim>& p, std::size_t i, std::size_t j, double rho0) {
   if (!is_solid(p.kind[i]) && !is_solid(p.kind[j])) return 1.0;
@@ -70,8 +70,8 @@ Eigen::Matrix<double, Dim, Dim> correction_of(const Eigen::Matrix<double, Dim, D
   return smallest_eigenvalue_above<Dim>(m, 0.25) ? M(m.inverse()) : M(M::Identity());
 }
 
-// Kernel summation density of the water (and of passive solids' particles, which the projection treats
-// as fluid) over all its neighbours (water, walls, bodies), in units of the water's particle mass: a
+// Kernel summation density of the water (and of solids' particles, kinds solid and rigid, which the
+// projection treats as fluid) over all its neighbours (water, walls, bodies), in units of the water's particle mass: a
 // number density. Walls keep the reference density they were given: nothing reads theirs, and they are
 // most of the particles of a tank.
 // With fluid_count, also how many fluid particles (itself included) each one has within the support

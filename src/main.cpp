@@ -52,7 +52,7 @@ void print_plan(const Simulation<Dim>& sim) {
       if (body.passive) fmt::print(" (filled, particles of density {:.6g} kg/m^3)", body.solid_density);
       else if (body.projected) fmt::print(" (filled, solved in the projection as fluid of density {:.6g} kg/m^3)", body.solid_density);
       else if (body.strong) fmt::print(" (a shell of boundary particles, strongly coupled)");
-      else if (!body.input.obstacle) fmt::print(" (a shell of boundary particles, its force handed over once a step)");
+      else fmt::print(" (a shell of boundary particles, its force handed over once a step)");
       fmt::print("\n");
     }
     fmt::print("Bullet world: {}\n", b->has_bullet() ? "the tank's walls, the obstacles and the bullet bodies"

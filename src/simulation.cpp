@@ -404,7 +404,7 @@ void Simulation<Dim>::add_body_stages(const Fluid& f, const std::string& wrench_
               [this] { bodies_->move_passive_solids(particles_, dt_); });
   if (!bodies_->has_bullet()) return;
   if (bodies_->any_projected())
-    add_stage("projected_wrench", "the projection's change of the solid particles' velocities beyond gravity, summed per body",
+    add_stage("projected_wrench", "the projection's change of the rigid particles' velocities beyond gravity, summed per body",
               [this] { bodies_->gather_projected_wrench(particles_, dt_); });
   add_stage("body_wrench", wrench_what,
             [this, &f] { bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body()); });

@@ -371,7 +371,7 @@ TEST_CASE("the upper of two stacked bodies stays at rest on the lower one", "[bo
 // Release from rest of a submerged 2D circle, ideal fluid: a = g (s - 1)/(s + C_a) downward, C_a = 1
 // (issue 4: within 15 %, with no step-to-step sign oscillation). The tank is 12 radii wide and the circle
 // 5 radii from the floor and the surface; walls raise the added mass a little. The acceleration is the
-// slope of the body's velocity over the first 10 ms (10 steps). With the strong coupling (the default)
+// slope of the body's velocity over the first 10 ms (10 steps). With the strongly coupled shell
 // it holds for s = 1.5 and for s = 0.5, where the explicit hand-off blows up (docs/validation.md).
 // The case itself is tests/rigid_body_cases.hpp's, shared with the passive solid.
 TEST_CASE("release from rest of a heavy circle, strongly coupled shell", "[bodies][validation]") { cases::check_release(1.5, "bullet-shell"); }
@@ -404,14 +404,7 @@ TEST_CASE("water and a body keep their total momentum, WCSPH", "[bodies][wcsph]"
 // surface pressure, with which the total was 4.3 %; 4.2 % on 2 threads with this build). Without gravity the strong
 // coupling's tolerance is in units of the standard gravity (with |g| = 0 it never converged).
 TEST_CASE("water and a body keep their total momentum to the gradient's accuracy, ISPH", "[bodies]") {
-  Simulation<2> sim(load_scene_text(cases::momentum_scene("{ model: isph, spacing: 0.01 }", 0.1, "bullet-shell"), "momentum.yaml"));
-  const auto& body = sim.bodies()->bodies()[0];
-  const Vec<2> p0 = body.mass * body.state.velocity.head<2>();
-  sim.run(nullptr);
-  const Vec<2> pb = body.mass * body.state.velocity.head<2>(), pw = cases::water_momentum(sim);
-  INFO("body " << p0.transpose() << " -> " << pb.transpose() << ", water 0 -> " << pw.transpose());
-  CHECK((p0 - pb).norm() > 0.3 * p0.norm());       // a real exchange: the water took much of it
-  CHECK((pw + pb - p0).norm() < 0.06 * p0.norm());  // lost to the gradient's error, measured 4.4 %
+  cases::check_momentum("bullet-shell", 0.06);  // lost to the gradient's error, measured 4.4 %
 }
 
 // The light cube of the stability suite (scenes/stability/density_ratio_3d.yaml at a density ratio of

@@ -193,8 +193,8 @@ TEST_CASE("the koshizuka-oka coupling is refused under WCSPH with file, line and
 // of water (no walls, no gravity; the scene of the Bullet test in tests/test_bodies.cpp). The pressure
 // acceleration is the corrected difference form for water and solid particles alike, which is not
 // pairwise, so the total is kept only to the gradient's accuracy. Measured (0.1 s): the body passes 1.6 of
-// its 3.4 kg m/s to the water, and water plus body lose 0.70 % of the body's initial momentum (the Bullet
-// coupling, whose water and body take different forms of the pressure force, loses 4.2 % on 2 threads).
+// its 3.4 kg m/s to the water, and water plus body lose 0.70 % of the body's initial momentum (the strongly
+// coupled shell, whose water and body take different forms of the pressure force, loses 4.2 % on 2 threads).
 TEST_CASE("water and a passive solid keep their total momentum to the gradient's accuracy", "[passive_solid]") {
   cases::check_momentum("koshizuka-oka", 0.02);
 }
