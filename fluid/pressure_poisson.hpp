@@ -16,8 +16,9 @@
 //     walls beyond the reach of water take no part.
 // A solid's particles solved as fluid (kinds solid and rigid: a passive solid, a Bullet body in the
 // projection) are rows like interior water, of their body's density; a rigid one's pairs with walls and
-// other solids are left out (Particles::pressure_coupled): every pair weight a_ij carries 2 rho0 / (rho_i + rho_j) (sph.hpp density_weight), the
-// variable-density Laplacian rho0 div(grad P / rho), and is 1 between water particles.
+// other solids are left out (Particles::pressure_coupled). Every pair weight a_ij carries
+// 2 rho0 / (rho_i + rho_j) (sph.hpp density_weight), the variable-density Laplacian rho0 div(grad P / rho),
+// and is 1 between water particles.
 // A connected part of the system with no free-surface neighbour (a closed tank full of water, a film
 // of water pressed on a wall) is singular up to a constant: its highest particle is pinned to P = 0.
 #pragma once

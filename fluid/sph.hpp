@@ -71,8 +71,8 @@ Eigen::Matrix<double, Dim, Dim> correction_of(const Eigen::Matrix<double, Dim, D
 }
 
 // Kernel summation density of the water (and of solids' particles, kinds solid and rigid, which the
-// projection treats as fluid) over all its neighbours (water, walls, bodies), in units of the water's particle mass: a
-// number density. Walls keep the reference density they were given: nothing reads theirs, and they are
+// projection treats as fluid) over all its neighbours (water, walls, bodies), in units of the water's
+// particle mass: a number density. Walls keep the reference density they were given: nothing reads theirs, and they are
 // most of the particles of a tank.
 // With fluid_count, also how many fluid particles (itself included) each one has within the support
 // when it lies between two solids (particles of two bodies, or of a body and the tank's walls); the

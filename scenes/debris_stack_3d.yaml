@@ -1,7 +1,7 @@
 # Issue 33's debris stack, tried as a new user would: three 0.15 m cubes of density 800 stacked on the bed
 # of a 0.72 m wide flume, hit by a dam-break flow 0.39 m deep released 1.70 m upstream of them. In the
 # published experiment of this set-up the stack topples and the top cube reaches the bed within about
-# 0.5 s of the flow's arrival. Here (issue 33's session) the flow arrives at 0.6 s, and the three slide
+# 0.5 s of the flow's arrival. Measured at d23df49: the flow arrives at 0.6 s, and the three slide
 # 0.39-0.43 m together by 1.8 s (0.48 m at dx 0.015 m), the top cube's centre still at 0.375 m: not yet
 # reproduced (docs/validation.md; the 2D stack of scenes/debris_stack_2d.yaml topples).
 name: debris-stack-3d

@@ -597,6 +597,9 @@ void apply_override(YAML::Node root, const std::string& kv, Context& c) {
   c.overridden.push_back(message_path(key));
 }
 
+// The coupling models a scene or a body may ask for (docs/coupling.md compares them).
+const std::vector<std::string> couplings = {"bullet", "bullet-explicit", "bullet-shell", "koshizuka-oka"};
+
 Scene parse(const YAML::Node& root, const Context& c) {
   Scene s;
   s.file = c.file;
@@ -739,7 +742,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
   }
 
   // bodies
-  s.coupling = choice(top, "coupling", {"bullet", "bullet-explicit", "bullet-shell", "koshizuka-oka"}, "bullet");
+  s.coupling = choice(top, "coupling", couplings, "bullet");
   s.coupling_tolerance = number(top, "coupling_tolerance", "the strong coupling's residual, in units of |g|", {0.0, 1.0, true, false}, 1e-3);
   s.coupling_iterations = integer(top, "coupling_iterations", "the strong coupling's sub-iteration limit", 1, 1000, 30);
   s.depth = number(top, "depth", "the depth of a 2D scene (m)", positive, 1.0);
@@ -804,7 +807,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
       } else {
         m["joint"];
       }
-      b.coupling = choice(m, "coupling", {"bullet", "bullet-explicit", "bullet-shell", "koshizuka-oka"}, s.coupling);
+      b.coupling = choice(m, "coupling", couplings, s.coupling);
       const YAML::Node coupling_node = m.has("coupling") ? m.node()["coupling"] : top.node()["coupling"];
       const std::string coupling_key = m.has("coupling") ? p + ".coupling" : "coupling";
       if (b.joint.kind != "none" && b.coupling == "koshizuka-oka")
