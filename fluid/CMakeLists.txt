@@ -8,6 +8,7 @@ add_library(flotsam_fluid STATIC
   coarse_cholesky.cpp
   cholmod_solver.cpp
   isph.cpp
+  projection_gain.cpp
   wcsph.cpp
   particle_shifting.cpp
   particle_collisions.cpp

@@ -67,6 +67,16 @@ class Isph {
   // After the corrector: water pairs nearer than dx/2 parted (particle_collisions.hpp); how many.
   std::size_t particle_collisions() { return collisions_.apply(p_, neighbours_, fluid_count_, trapped_, 0.5 * dx_); }
 
+  // The factor by which one projection at frozen positions raises the water's kinetic energy, for the
+  // field it raises most (projection_gain.cpp): at most 1 for an exact projection, which only removes
+  // the divergent part. Call between steps; the particles' velocities and pressures are kept.
+  struct ProjectionGain {
+    double factor = 0;          // kinetic energy after / before one projection, for the dominant field
+    std::size_t particle = 0;   // the water particle that carries most of that field's energy
+    double particle_share = 0;  // its share of the field's kinetic energy
+  };
+  ProjectionGain projection_energy_gain(double dt, int applications);
+
   const SolveReport& last_solve() const { return last_solve_; }
   std::size_t solves() const { return solves_; }
   std::size_t coarse_fallbacks() const { return coarse_fallbacks_; }  // solves that ran with Jacobi instead

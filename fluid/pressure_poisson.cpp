@@ -236,7 +236,7 @@ void PressurePoisson<Dim>::set_free_surface_pressure(Particles<Dim>& p, const Ke
 }
 
 template <int Dim>
-SolveReport PressurePoisson<Dim>::solve(PressureSolver& solver, Particles<Dim>& p) {
+SolveReport PressurePoisson<Dim>::solve(PressureSolver& solver, Particles<Dim>& p, bool clip_tension) {
   const SolveReport rep = solver.solve(A_, b_, x_);
   // Tension is clipped in the water: free-surface water does not hold it. The wall rows are then
   // re-evaluated from the clipped water pressures, so a wall never pulls water into itself; above the
@@ -245,7 +245,7 @@ SolveReport PressurePoisson<Dim>::solve(PressureSolver& solver, Particles<Dim>& 
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (is_fluid(p.kind[i]) && row_of_[i] >= 0) p.pressure[i] = std::max(x_[row_of_[i]], 0.0);
+    if (is_fluid(p.kind[i]) && row_of_[i] >= 0) p.pressure[i] = clip_tension ? std::max(x_[row_of_[i]], 0.0) : x_[row_of_[i]];
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (is_fluid(p.kind[i])) continue;

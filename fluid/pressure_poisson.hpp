@@ -54,8 +54,10 @@ class PressurePoisson {
   // container's and an obstacle's rows take the walls' impact condition, without which a shoreline on a
   // container's tilted floor blew up (docs/methods.md).
   void set_walled_bodies(std::vector<std::uint8_t> walled) { walled_ = std::move(walled); }
-  // Solves, warm-started from the particles' current pressure, and writes the result back to them.
-  SolveReport solve(PressureSolver& solver, Particles<Dim>& p);
+  // Solves, warm-started from the particles' current pressure, and writes the result back to them;
+  // the water's tension clipped to 0 unless told otherwise (the projection's linear part, for
+  // Isph::projection_energy_gain).
+  SolveReport solve(PressureSolver& solver, Particles<Dim>& p, bool clip_tension = true);
 
   const SystemMatrix& matrix() const { return A_; }
   std::size_t rows() const { return A_.rows; }

@@ -48,6 +48,7 @@ class Simulation {
   const Particles<Dim>& particles() const { return particles_; }
   // The incompressible model (null for a WCSPH scene) and the weakly compressible one (null for ISPH).
   const Isph<Dim>* isph() const { return isph_.get(); }
+  Isph<Dim>* isph() { return isph_.get(); }  // for diagnostics between steps (Isph::projection_energy_gain)
   const Wcsph<Dim>* wcsph() const { return wcsph_.get(); }
   const RigidBodies<Dim>* bodies() const { return bodies_.get(); }  // null without bodies
   double time() const { return time_; }
