@@ -24,8 +24,8 @@ water:
 }  // namespace
 
 // On the starting lattice the projection removes a field's divergent part and keeps the rest: measured
-// 0.9999 after 200 applications (the factor tends to 1 from below as the field's divergence-free part
-// is all that is left). The bound is the solver's tolerance, squared and with room.
+// 0.9997 after 200 applications (the factor tends to 1 from below as the field's divergence-free part
+// is all that is left). The bound leaves room for the diagnostic's solve (relative residual 1e-10).
 TEST_CASE("the projection does not raise the kinetic energy on the starting lattice", "[isph][stability]") {
   Simulation<2> sim(step_tank());
   const auto gain = sim.isph()->projection_energy_gain(1e-3, 200);
