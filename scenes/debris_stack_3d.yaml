@@ -4,8 +4,8 @@
 # The cubes' friction is 0.3: 0.3 on the bed and 0.09 between the cubes (Bullet's product of both
 # sides). With it the flow (arriving at about 0.65 s) pushes the bottom cube out, the two above fall
 # back, and the top cube is on the bed by 1.2-1.5 s. With the default 0.5 (0.25 between the cubes) the
-# three slide as one column, 0.39-0.48 m by 1.8 s; with 0.3 on the bed and 0.25 between the cubes as
-# well. So the friction between the cubes decides it (docs/validation.md has the table).
+# three slide as one column, 0.39-0.48 m by 1.8 s, and so they do with 0.3 on the bed and 0.25 between
+# the cubes: the friction between the cubes decides it (docs/validation.md has the table).
 name: debris-stack-3d
 dimension: 3
 fluid: { model: isph, spacing: 0.03 }

@@ -1,7 +1,6 @@
 // The tuned sloshing absorber of seed 001 (issue 6): a container body on a structure, hinged with a
 // spring and a damper, water standing in it; a stop holds it; the fixed joint.
 #include <catch2/catch.hpp>
-#include <omp.h>
 
 #include <cmath>
 #include <functional>
@@ -76,10 +75,6 @@ TEST_CASE("a container with a structure has the structure's mass, centre and ine
 // ratio per cycle within 0.04 %; 16 degrees, 22 s: frequency +0.009 % of the nonlinear equation's, peaks
 // within 0.001 % of the release angle.
 TEST_CASE("the absorber's empty structure is the damped inverted pendulum of its constants", "[absorber][joints][validation]") {
-  // One thread: 1719 particles and no water, 34 s of steps. On two threads with OMP_WAIT_POLICY=passive
-  // (the suite's) each step's small parallel loops cost more to wake than to run: 80-84 s against 5.2
-  // (docs/performance.md).
-  omp_set_num_threads(1);
   const Scene base = empty_structure(0.0, 1.0);
   const auto& joint = base.bodies[0].joint;
   const double k = joint.stiffness, c = joint.damping, g = 9.81;
