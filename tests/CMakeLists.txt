@@ -30,10 +30,15 @@ add_test(NAME run_reports_a_failed_validation COMMAND flotsam ${failing_release}
 set_tests_properties(run_reports_a_failed_validation PROPERTIES PASS_REGULAR_EXPRESSION "velocity .* above 0.1 %: FAILED")
 string(REPLACE ";" " " failing_release_args "${failing_release}")
 add_test(NAME run_exits_4_on_a_failed_validation COMMAND sh -c "\"$<TARGET_FILE:flotsam>\" ${failing_release_args} -o ${CMAKE_CURRENT_BINARY_DIR}/release_failed_2.h5 --overwrite > /dev/null; test $? -eq 4")
-# The release of a circle solved in the projection is within 3 % of the ideal fluid at R/10 (docs/accuracy.md).
-add_test(NAME release_within_three_percent_at_r10 COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/release_2d.yaml --threads 1
+# The release of a circle solved in the projection is within 1 % of the ideal fluid in its tank at R/10,
+# heavy (s = 1.5, measured 0.34 %) and light (s = 0.5, 0.73 %; docs/accuracy.md).
+add_test(NAME release_within_one_percent_at_r10 COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/release_2d.yaml --threads 1
   --set fluid.spacing=0.005 -o ${CMAKE_CURRENT_BINARY_DIR}/release_r10.h5 --overwrite)
-set_tests_properties(release_within_three_percent_at_r10 PROPERTIES PASS_REGULAR_EXPRESSION "rms error within 3 %: passed")
+set_tests_properties(release_within_one_percent_at_r10 PROPERTIES PASS_REGULAR_EXPRESSION "rms error within 1 %: passed")
+add_test(NAME light_release_within_one_percent_at_r10 COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/release_2d.yaml --threads 1
+  --set fluid.spacing=0.005 --set bodies.0.density=500 --set "validation.0.reference.formula=-g * (0.5 - 1) / (0.5 + 1.044) * t"
+  -o ${CMAKE_CURRENT_BINARY_DIR}/light_release_r10.h5 --overwrite)
+set_tests_properties(light_release_within_one_percent_at_r10 PROPERTIES PASS_REGULAR_EXPRESSION "rms error within 1 %: passed")
 add_test(NAME check_rejects_bad_scene COMMAND flotsam check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scene.yaml)
 set_tests_properties(check_rejects_bad_scene PROPERTIES WILL_FAIL TRUE)
 add_test(NAME check_names_line_of_bad_key COMMAND flotsam check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad_scene.yaml)
@@ -67,6 +72,10 @@ if(DEBIAN_PYTHON)
     PASS_REGULAR_EXPRESSION "\\| heavy \\| koshizuka-oka \\| \\[0\\.9[0-9]+, 0\\.5[0-9]+\\]")
 endif()
 
+# tools/added_mass_2d.py (the release's ideal-fluid reference in its tank): the unbounded limit and convergence.
+if(DEBIAN_PYTHON)
+  add_test(NAME added_mass_tool_self_test COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/added_mass_2d.py --self-test)
+endif()
 # tools/angle_decay.py (peaks, damping ratio per cycle, settling time) on a damped oscillator it knows.
 if(DEBIAN_PYTHON)
   add_test(NAME angle_decay_tool_self_test COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/angle_decay.py --self-test)
@@ -132,9 +141,11 @@ endif()
 add_test(NAME resume_fixture COMMAND flotsam run ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml --threads 1
   -o ${CMAKE_CURRENT_BINARY_DIR}/resume_fixture.h5 --overwrite --set time.end=0.1)
 set_tests_properties(resume_fixture PROPERTIES FIXTURES_SETUP resume_files)
+# The tests below open the fixture's output, which a resume locks while it writes: one at a time (ctest -j).
+set_tests_properties(resume_fixture PROPERTIES RESOURCE_LOCK resume_fixture_output)
 add_test(NAME resume_refuses_a_changed_scene COMMAND flotsam run ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml
   --resume ${CMAKE_CURRENT_BINARY_DIR}/resume_fixture.h5 --set time.end=0.1 --set fluid.viscosity=2e-6 --set time.max_dt=0.001)
-set_tests_properties(resume_refuses_a_changed_scene PROPERTIES FIXTURES_REQUIRED resume_files
+set_tests_properties(resume_refuses_a_changed_scene PROPERTIES FIXTURES_REQUIRED resume_files RESOURCE_LOCK resume_fixture_output
   PASS_REGULAR_EXPRESSION "cannot resume .*resume_fixture.h5 from its checkpoint .*resume_fixture.checkpoint.h5.*\n  fluid.viscosity: 1e-06 in the checkpoint, 2e-06 now\n  time.max_dt: 0.002 in the checkpoint, 0.001 now")
 add_test(NAME resume_refuses_a_run_without_checkpoint COMMAND flotsam run ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml
   --resume ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml)
@@ -163,7 +174,7 @@ add_test(NAME short_run_with_bodies_and_contacts COMMAND flotsam run ${PROJECT_S
 set_tests_properties(short_run_with_bodies_and_contacts PROPERTIES PASS_REGULAR_EXPRESSION "summary: [0-9]+ steps to t = 0.03 s")
 add_test(NAME resume_goes_on_to_a_later_end COMMAND flotsam run ${PROJECT_SOURCE_DIR}/tests/data/resume_2d.yaml
   --threads 1 --resume ${CMAKE_CURRENT_BINARY_DIR}/resume_fixture.h5 --set time.end=0.15)
-set_tests_properties(resume_goes_on_to_a_later_end PROPERTIES FIXTURES_REQUIRED resume_files
+set_tests_properties(resume_goes_on_to_a_later_end PROPERTIES FIXTURES_REQUIRED resume_files RESOURCE_LOCK resume_fixture_output
   PASS_REGULAR_EXPRESSION "resumed from .*resume_fixture.checkpoint.h5 at step [0-9]+, t = 0.09[0-9]* s.*summary: [0-9]+ steps to t = 0.15 s")
 
 # The guards against lost or silently wrong data (tests/cli_guards.py, docs/reliability.md): an output owned

@@ -13,11 +13,11 @@
 namespace flotsam::cases {
 
 // Release from rest of a submerged 2D circle of density ratio s, ideal fluid: a = g (s - 1)/(s + C_a)
-// downward, C_a = 1, within 15 %, and every step's acceleration of the expected sign (no step-to-step
-// oscillation). The tank is 12 radii wide and the circle 5 radii from the floor and the surface; walls
-// raise the added mass a little. The acceleration is the slope of the body's velocity over the first
-// 10 ms (10 steps).
-inline void check_release(double s, const std::string& coupling) {
+// downward, within `tolerance`, and every step's acceleration of the expected sign (no step-to-step
+// oscillation). The tank is 12 radii wide and the circle 5 radii from the floor and the surface, where
+// C_a = 1.044 (tools/added_mass_2d.py; 1 in an unbounded fluid). The acceleration is the slope of the
+// body's velocity over the first 10 ms (10 steps).
+inline void check_release(double s, const std::string& coupling, double tolerance = 0.15) {
   const std::string text = R"(name: release
 dimension: 2
 fluid: { model: isph, spacing: 0.01 }
@@ -39,9 +39,9 @@ bodies:
   double st = 0, sv = 0, stt = 0, stv = 0;
   const double n = static_cast<double>(t.size());
   for (std::size_t k = 0; k < t.size(); ++k) st += t[k], sv += v[k], stt += t[k] * t[k], stv += t[k] * v[k];
-  const double a = (n * stv - st * sv) / (n * stt - st * st), expected = -9.81 * (s - 1) / (s + 1);
+  const double a = (n * stv - st * sv) / (n * stt - st * st), expected = -9.81 * (s - 1) / (s + 1.044);
   INFO(coupling << ", s = " << s << ": initial acceleration " << a << " m/s^2, ideal fluid " << expected);
-  CHECK(a == Approx(expected).epsilon(0.15));
+  CHECK(a == Approx(expected).epsilon(tolerance));
   for (std::size_t k = 1; k < v.size(); ++k) CHECK((v[k] - v[k - 1]) * expected > 0);
 }
 
