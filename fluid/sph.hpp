@@ -101,8 +101,8 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
     double sum = self, coupled = self;  // coupled: over what a rigid particle meets in the projection
     unsigned fluid = 1;
     constexpr std::int64_t none = -2;  // solids: a body's index, or -1 for the tank's walls
-    std::int64_t solid = none;
-    bool between = false, water = true;
+    std::int64_t solid = none, owner = none;  // owner: the same, over bodies solved as fluid too
+    bool between = false, in_gap = false, by_fluid_body = false, water = true;
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double W, double F, double) {
       sum += W;
       // a rigid particle's gradient is over what it meets in the projection (pressure_gradient): so is its correction
@@ -110,6 +110,12 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
       if (meets) coupled += W;
       if (correction && meets) add_symmetric_outer_product(m, -p.volume * F, xij);
       water = water && p.kind[j] == ParticleKind::water;
+      if (p.kind[j] != ParticleKind::water) {
+        by_fluid_body = by_fluid_body || is_solid(p.kind[j]);
+        const std::int64_t id = p.kind[j] == ParticleKind::wall ? -1 : p.body[j];
+        if (owner == none) owner = id;
+        else in_gap = in_gap || id != owner;
+      }
       if (is_fluid(p.kind[j])) {
         ++fluid;
         return;
@@ -121,6 +127,12 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
     // A rigid particle's overlap with walls and other solids is Bullet's contact, not a compression: its
     // density counts them only up to the reference density, beyond what the water and its own body give.
     if (p.kind[i] == ParticleKind::rigid) sum = std::min(sum, std::max(1.0 / p.volume, coupled));
+    // Water with two solids in its support, one of them a body solved as fluid, is in the gap between
+    // them: what its sum gains as they close in is their contact's, not a compression of the water, so
+    // its density is at most the reference (its divergence still drives it out of the gap). Else the
+    // density term stores the squeeze as a spring that throws a landing body back. (Between walls and
+    // shells, water with no room is the surface's: mark_free_surface.)
+    if (in_gap && by_fluid_body && p.kind[i] == ParticleKind::water) sum = std::min(sum, 1.0 / p.volume);
     p.density[i] = p.mass * sum;
     if (correction) {
       mirror_lower(m);

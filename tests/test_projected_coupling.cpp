@@ -114,3 +114,27 @@ TEST_CASE("a stack of three squares hit by a flood topples", "[bodies][projected
   INFO("the top square's centre at 1.2 s: " << top.state.position.transpose());
   CHECK(top.state.position.y() < 0.16);
 }
+
+// A box twenty times as dense as water, dropped from the surface, lands on the floor at 1.7 m/s and stays
+// (scenes/stability/density_ratio_2d.yaml). The water squeezed out from under it is in a gap between two
+// solids; counted as compressed, the density term stored the squeeze and threw the box back at 1.77 m/s,
+// 0.15 m up (docs/methods.md). Measured: at most 1.7 mm above its resting height, at most 0.13 m/s up.
+TEST_CASE("a box twenty times as dense as water lands on the floor and stays there", "[bodies][projected][stability]") {
+  Scene scene = load_scene(std::string(FLOTSAM_SOURCE_DIR) + "/scenes/stability/density_ratio_2d.yaml");
+  scene.bodies[0].density = 20000;
+  scene.time.end = 0.45;
+  Simulation<2> sim(scene);
+  const auto& box = sim.bodies()->bodies()[0];
+  double landing = 0, highest = 0, rising = 0;
+  while (sim.time() < scene.time.end - 1e-12) {
+    sim.step();
+    const double y = box.state.position.y(), v = box.state.velocity.y();
+    if (landing == 0 && y < 0.052) landing = sim.time();
+    if (landing > 0) highest = std::max(highest, y), rising = std::max(rising, v);
+  }
+  INFO("landed at " << landing << " s; afterwards its centre at most " << highest << " m (0.05 at rest), rising at most "
+                    << rising << " m/s");
+  CHECK(landing > 0);
+  CHECK(highest < 0.055);
+  CHECK(rising < 0.3);
+}
