@@ -13,7 +13,7 @@
 using namespace flotsam;
 
 TEST_CASE("release from rest of a heavy circle, solved in the projection", "[bodies][projected][validation]") { cases::check_release(1.5, "bullet", 0.02); }  // measured 0.7 %
-TEST_CASE("release from rest of a light circle, solved in the projection", "[bodies][projected][validation]") { cases::check_release(0.5, "bullet", 0.02); }  // measured 0.05 %
+TEST_CASE("release from rest of a light circle, solved in the projection", "[bodies][projected][validation]") { cases::check_release(0.5, "bullet", 0.02); }  // measured 0.06 %
 
 // The force is the volume integral of the pressure gradient over the body, the same corrected gradient
 // the water takes, so a body held in still water feels its buoyancy whatever gap the water keeps from its
