@@ -18,5 +18,5 @@ validation:
     quantity: { body: circle, value: velocity, component: y }
     reference: { formula: -g * (1.5 - 1) / (1.5 + 1.044) * t }
     window: [0.002, 0.02]
-    tolerance: 0.01   # measured 0.55 %, 0.34 %, 0.31 % at dx 0.01, 0.005, 0.0025 (docs/accuracy.md)
+    tolerance: 0.01   # measured 0.55 %, 0.35 %, 0.31 % at dx 0.01, 0.005, 0.0025 (docs/accuracy.md)
 output: { file: release-2d.h5, every: 0.005 }

@@ -31,7 +31,7 @@ set_tests_properties(run_reports_a_failed_validation PROPERTIES PASS_REGULAR_EXP
 string(REPLACE ";" " " failing_release_args "${failing_release}")
 add_test(NAME run_exits_4_on_a_failed_validation COMMAND sh -c "\"$<TARGET_FILE:flotsam>\" ${failing_release_args} -o ${CMAKE_CURRENT_BINARY_DIR}/release_failed_2.h5 --overwrite > /dev/null; test $? -eq 4")
 # The release of a circle solved in the projection is within 1 % of the ideal fluid in its tank at R/10,
-# heavy (s = 1.5, measured 0.34 %) and light (s = 0.5, 0.73 %; docs/accuracy.md).
+# heavy (s = 1.5, measured 0.35 %) and light (s = 0.5, 0.73 %; docs/accuracy.md).
 add_test(NAME release_within_one_percent_at_r10 COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/release_2d.yaml --threads 1
   --set fluid.spacing=0.005 -o ${CMAKE_CURRENT_BINARY_DIR}/release_r10.h5 --overwrite)
 set_tests_properties(release_within_one_percent_at_r10 PROPERTIES PASS_REGULAR_EXPRESSION "rms error within 1 %: passed")
