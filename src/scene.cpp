@@ -329,143 +329,166 @@ double scale_number(Map& m, const std::string& key, const std::string& what, dou
 }
 
 // validation: the entries, each a quantity, a reference, a window and a tolerance (docs/scene-files.md).
+// The names of a scene's axes.
+std::vector<std::string> axis_names(int dim) {
+  return dim == 2 ? std::vector<std::string>{"x", "y"} : std::vector<std::string>{"x", "y", "z"};
+}
+
+int axis_index(const std::vector<std::string>& axes, const std::string& a) {
+  return static_cast<int>(std::find(axes.begin(), axes.end(), a) - axes.begin());
+}
+
+const Probe& find_probe(const Context& c, Map& m, const std::string& key, const std::string& name, const Scene& s) {
+  for (const auto& p : s.probes)
+    if (p.name == name) return p;
+  fail(c, m.node()[key], m.path(key), fmt::format("no probe is named '{}'", name));
+}
+
+// A draft's water_level probes, whose mean is the waterline.
+void read_draft_levels(const Context& c, Map& q, const Scene& s, ValidationSpec& v) {
+  const YAML::Node levels = q["levels"];
+  if (!q.has("levels")) q.missing("levels", "the water_level probes whose mean is the waterline");
+  if (!levels.IsSequence() || levels.size() == 0)
+    fail(c, levels, q.path("levels"), "expected a list of water_level probe names, got " + show(levels));
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const std::string lp = fmt::format("{}[{}]", q.path("levels"), k);
+    if (!levels[k].IsScalar()) fail(c, levels[k], lp, "expected a probe's name, got " + show(levels[k]));
+    const std::string name = levels[k].Scalar();
+    const auto probe = std::find_if(s.probes.begin(), s.probes.end(), [&](const Probe& pr) { return pr.name == name; });
+    if (probe == s.probes.end()) fail(c, levels[k], lp, fmt::format("no probe is named '{}'", name));
+    if (probe->kind != "water_level")
+      fail(c, levels[k], lp, fmt::format("the probe '{}' is a {} probe; a draft reads water_level probes", name,
+                                         probe->kind));
+    v.levels.push_back(name);
+  }
+}
+
+// The quantity a validation entry compares: exactly one of front, probe, body, draft.
+void read_validation_quantity(const Context& c, Map& m, const std::string& p, const Scene& s, ValidationSpec& v) {
+  const int dim = s.dimension;
+  const std::vector<std::string> axes = axis_names(dim);
+  if (!m.has("quantity")) m.missing("quantity", "a mapping with one of front, probe, body, draft");
+  Map q(c, m["quantity"], p + ".quantity");
+  std::vector<std::string> given;
+  for (const char* k : {"front", "probe", "body", "draft"})
+    if (q.has(k)) given.push_back(k);
+  if (given.size() != 1)
+    fail(c, q.node(), p + ".quantity", fmt::format("expected exactly one of front, probe, body, draft, got {}",
+                                              given.empty() ? "none" : fmt::format("{}", fmt::join(given, " and "))));
+  v.quantity = given[0];
+  if (v.quantity == "front") {
+    v.axis = axis_index(axes, choice(q, "front", axes, ""));  // the water's largest coordinate, from the tank's origin
+  } else if (v.quantity == "probe") {
+    v.probe = text(q, "probe", "");
+    const Probe& probe = find_probe(c, q, "probe", v.probe, s);
+    if (probe.reads_force()) {
+      std::vector<std::string> options = axes;
+      options.push_back("magnitude");
+      v.component = choice(q, "component", options, "magnitude");
+    } else if (q.has("component")) {
+      fail(c, q.node()["component"], q.path("component"),
+           fmt::format("the {} probe '{}' reads one value: component is for force and contact probes", probe.kind,
+                       probe.name));
+    }
+  } else {
+    v.body = text(q, v.quantity, "");
+    if (std::none_of(s.bodies.begin(), s.bodies.end(), [&](const BodySpec& b) { return b.name == v.body; }))
+      fail(c, q.node()[v.quantity], q.path(v.quantity), fmt::format("no body is named '{}'", v.body));
+    if (v.quantity == "body") {
+      v.value = choice(q, "value", {"position", "velocity", "speed", "angle"}, "");
+      if (v.value == "position" || v.value == "velocity") {
+        v.axis = axis_index(axes, choice(q, "component", axes, ""));
+      } else if (q.has("component")) {
+        fail(c, q.node()["component"], q.path("component"), "a body's " + v.value + " has no component");
+      }
+      if (v.value == "angle") v.angle_axis = rotation_axis(q, dim, "the axis the angle is measured about", "body");
+    } else {  // draft: the waterline from water-level probes, less the body's lowest point
+      read_draft_levels(c, q, s, v);
+    }
+  }
+  q.finish();
+}
+
+// The reference a validation entry is compared with: a CSV table, or a formula of t and g.
+void read_validation_reference(const Context& c, Map& m, const std::string& p, const Scene& s, ValidationSpec& v) {
+  double g = 0;
+  for (double x : s.gravity) g += x * x;
+  g = std::sqrt(g);
+  if (!m.has("reference")) m.missing("reference", "a mapping with file (a CSV table) or formula");
+  Map r(c, m["reference"], p + ".reference");
+  if (r.has("file") == r.has("formula"))
+    fail(c, r.node(), p + ".reference", "expected one of file (a CSV table) and formula (of t and g)");
+  if (r.has("formula")) {
+    v.formula = text(r, "formula", "");
+    try {
+      Expression(v.formula, {"t", "g"});
+    } catch (const ExpressionError& e) {
+      fail(c, r.node()["formula"], r.path("formula"),
+           fmt::format("{} at character {} of '{}'", e.what(), e.column, v.formula));
+    }
+  } else {
+    v.file = text(r, "file", "");
+    std::filesystem::path where(v.file);
+    if (where.is_relative()) where = std::filesystem::path(c.file).parent_path() / where;
+    v.file_path = where.lexically_normal().string();
+    v.time_column = text(r, "time", "");
+    if (v.time_column.empty()) r.missing("time", "the name of the table's time column");
+    v.value_column = text(r, "value", "");
+    if (v.value_column.empty()) r.missing("value", "the name of the table's value column");
+    v.time_scale = scale_number(r, "time_scale", "the factor from the time column to seconds", g);
+    v.value_scale = scale_number(r, "value_scale", "the factor from the value column to the quantity's unit", g);
+    try {
+      v.table = read_reference_table(v.file_path, v.time_column, v.value_column, v.time_scale, v.value_scale);
+    } catch (const std::runtime_error& e) {
+      fail(c, r.node()["file"], r.path("file"), e.what());
+    }
+  }
+  r.finish();
+}
+
+// The time window a validation entry is compared over, its error measure and its tolerance.
+void read_validation_window(const Context& c, Map& m, const std::string& p, const Scene& s, ValidationSpec& v) {
+  const YAML::Node w = m["window"];
+  const std::vector<double> window =
+      m.has("window") ? vector(c, w, p + ".window", 2, "the time window [from, to] (s)")
+                      : std::vector<double>{0.0, s.time.end};
+  v.from = window[0], v.to = window[1];
+  // a window past time.end is kept (a shortened run, --set time.end): the entry then fails, saying why
+  if (v.from < 0 || v.to <= v.from)
+    fail(c, m.has("window") ? w : m.node(), p + ".window",
+         fmt::format("expected [from, to] with 0 <= from < to (s), got [{}, {}]", v.from, v.to));
+  if (!v.table.empty()) {
+    const auto inside = std::count_if(v.table.begin(), v.table.end(),
+                                      [&](const auto& row) { return row[0] >= v.from && row[0] <= v.to; });
+    const auto [lo, hi] = std::minmax_element(v.table.begin(), v.table.end(),
+                                              [](const auto& a, const auto& b) { return a[0] < b[0]; });
+    if (inside == 0)
+      fail(c, m.has("window") ? w : m.node(), p + ".window",
+           fmt::format("no row of {} lies in the window [{}, {}] s (the table spans {:.6g} to {:.6g} s, scaled)",
+                       v.file, v.from, v.to, (*lo)[0], (*hi)[0]));
+  }
+  v.measure = choice(m, "error", {"rms", "max"}, "rms");
+  v.relative = boolean(m, "relative", true);
+  v.tolerance = number(m, "tolerance", v.relative ? "the largest error, relative to the reference's peak"
+                                                  : "the largest error, in the quantity's unit",
+                       positive);
+}
+
 void read_validation(const Context& c, Map& top, Scene& s) {
   if (!top.has("validation")) {
     top["validation"];
     return;
   }
-  const int dim = s.dimension;
   const YAML::Node list = top["validation"];
   if (!list.IsSequence()) fail(c, list, "validation", "expected a list of entries, got " + show(list));
-  double g = 0;
-  for (double x : s.gravity) g += x * x;
-  g = std::sqrt(g);
-  const std::vector<std::string> axes = dim == 2 ? std::vector<std::string>{"x", "y"}
-                                                 : std::vector<std::string>{"x", "y", "z"};
-  auto axis_index = [&](const std::string& a) {
-    return static_cast<int>(std::find(axes.begin(), axes.end(), a) - axes.begin());
-  };
-  auto find_probe = [&](Map& m, const std::string& key, const std::string& name) -> const Probe& {
-    for (const auto& p : s.probes)
-      if (p.name == name) return p;
-    fail(c, m.node()[key], m.path(key), fmt::format("no probe is named '{}'", name));
-  };
   for (std::size_t i = 0; i < list.size(); ++i) {
     const std::string p = fmt::format("validation[{}]", i);
     Map m(c, list[i], p);
     ValidationSpec v;
     v.name = group_name(m, "/validation", s.validation);
-    // the quantity: exactly one of front, probe, body, draft
-    if (!m.has("quantity")) m.missing("quantity", "a mapping with one of front, probe, body, draft");
-    Map q(c, m["quantity"], p + ".quantity");
-    std::vector<std::string> given;
-    for (const char* k : {"front", "probe", "body", "draft"})
-      if (q.has(k)) given.push_back(k);
-    if (given.size() != 1)
-      fail(c, q.node(), p + ".quantity", fmt::format("expected exactly one of front, probe, body, draft, got {}",
-                                                given.empty() ? "none" : fmt::format("{}", fmt::join(given, " and "))));
-    v.quantity = given[0];
-    if (v.quantity == "front") {
-      v.axis = axis_index(choice(q, "front", axes, ""));  // the water's largest coordinate, from the tank's origin
-    } else if (v.quantity == "probe") {
-      v.probe = text(q, "probe", "");
-      const Probe& probe = find_probe(q, "probe", v.probe);
-      if (probe.reads_force()) {
-        std::vector<std::string> options = axes;
-        options.push_back("magnitude");
-        v.component = choice(q, "component", options, "magnitude");
-      } else if (q.has("component")) {
-        fail(c, q.node()["component"], q.path("component"),
-             fmt::format("the {} probe '{}' reads one value: component is for force and contact probes", probe.kind,
-                         probe.name));
-      }
-    } else {
-      v.body = text(q, v.quantity, "");
-      if (std::none_of(s.bodies.begin(), s.bodies.end(), [&](const BodySpec& b) { return b.name == v.body; }))
-        fail(c, q.node()[v.quantity], q.path(v.quantity), fmt::format("no body is named '{}'", v.body));
-      if (v.quantity == "body") {
-        v.value = choice(q, "value", {"position", "velocity", "speed", "angle"}, "");
-        if (v.value == "position" || v.value == "velocity") {
-          v.axis = axis_index(choice(q, "component", axes, ""));
-        } else if (q.has("component")) {
-          fail(c, q.node()["component"], q.path("component"), "a body's " + v.value + " has no component");
-        }
-        if (v.value == "angle") v.angle_axis = rotation_axis(q, dim, "the axis the angle is measured about", "body");
-      } else {  // draft: the waterline from water-level probes, less the body's lowest point
-        const YAML::Node levels = q["levels"];
-        if (!q.has("levels")) q.missing("levels", "the water_level probes whose mean is the waterline");
-        if (!levels.IsSequence() || levels.size() == 0)
-          fail(c, levels, q.path("levels"), "expected a list of water_level probe names, got " + show(levels));
-        for (std::size_t k = 0; k < levels.size(); ++k) {
-          const std::string lp = fmt::format("{}[{}]", q.path("levels"), k);
-          if (!levels[k].IsScalar()) fail(c, levels[k], lp, "expected a probe's name, got " + show(levels[k]));
-          const std::string name = levels[k].Scalar();
-          const auto probe = std::find_if(s.probes.begin(), s.probes.end(), [&](const Probe& pr) { return pr.name == name; });
-          if (probe == s.probes.end()) fail(c, levels[k], lp, fmt::format("no probe is named '{}'", name));
-          if (probe->kind != "water_level")
-            fail(c, levels[k], lp, fmt::format("the probe '{}' is a {} probe; a draft reads water_level probes", name,
-                                               probe->kind));
-          v.levels.push_back(name);
-        }
-      }
-    }
-    q.finish();
-    // the reference: a table or a formula
-    if (!m.has("reference")) m.missing("reference", "a mapping with file (a CSV table) or formula");
-    Map r(c, m["reference"], p + ".reference");
-    if (r.has("file") == r.has("formula"))
-      fail(c, r.node(), p + ".reference", "expected one of file (a CSV table) and formula (of t and g)");
-    if (r.has("formula")) {
-      v.formula = text(r, "formula", "");
-      try {
-        Expression(v.formula, {"t", "g"});
-      } catch (const ExpressionError& e) {
-        fail(c, r.node()["formula"], r.path("formula"),
-             fmt::format("{} at character {} of '{}'", e.what(), e.column, v.formula));
-      }
-    } else {
-      v.file = text(r, "file", "");
-      std::filesystem::path where(v.file);
-      if (where.is_relative()) where = std::filesystem::path(c.file).parent_path() / where;
-      v.file_path = where.lexically_normal().string();
-      v.time_column = text(r, "time", "");
-      if (v.time_column.empty()) r.missing("time", "the name of the table's time column");
-      v.value_column = text(r, "value", "");
-      if (v.value_column.empty()) r.missing("value", "the name of the table's value column");
-      v.time_scale = scale_number(r, "time_scale", "the factor from the time column to seconds", g);
-      v.value_scale = scale_number(r, "value_scale", "the factor from the value column to the quantity's unit", g);
-      try {
-        v.table = read_reference_table(v.file_path, v.time_column, v.value_column, v.time_scale, v.value_scale);
-      } catch (const std::runtime_error& e) {
-        fail(c, r.node()["file"], r.path("file"), e.what());
-      }
-    }
-    r.finish();
-    // the window and the tolerance
-    const YAML::Node w = m["window"];
-    const std::vector<double> window =
-        m.has("window") ? vector(c, w, p + ".window", 2, "the time window [from, to] (s)")
-                        : std::vector<double>{0.0, s.time.end};
-    v.from = window[0], v.to = window[1];
-    // a window past time.end is kept (a shortened run, --set time.end): the entry then fails, saying why
-    if (v.from < 0 || v.to <= v.from)
-      fail(c, m.has("window") ? w : m.node(), p + ".window",
-           fmt::format("expected [from, to] with 0 <= from < to (s), got [{}, {}]", v.from, v.to));
-    if (!v.table.empty()) {
-      const auto inside = std::count_if(v.table.begin(), v.table.end(),
-                                        [&](const auto& row) { return row[0] >= v.from && row[0] <= v.to; });
-      const auto [lo, hi] = std::minmax_element(v.table.begin(), v.table.end(),
-                                                [](const auto& a, const auto& b) { return a[0] < b[0]; });
-      if (inside == 0)
-        fail(c, m.has("window") ? w : m.node(), p + ".window",
-             fmt::format("no row of {} lies in the window [{}, {}] s (the table spans {:.6g} to {:.6g} s, scaled)",
-                         v.file, v.from, v.to, (*lo)[0], (*hi)[0]));
-    }
-    v.measure = choice(m, "error", {"rms", "max"}, "rms");
-    v.relative = boolean(m, "relative", true);
-    v.tolerance = number(m, "tolerance", v.relative ? "the largest error, relative to the reference's peak"
-                                                    : "the largest error, in the quantity's unit",
-                         positive);
+    read_validation_quantity(c, m, p, s, v);
+    read_validation_reference(c, m, p, s, v);
+    read_validation_window(c, m, p, s, v);
     m.finish();
     s.validation.push_back(std::move(v));
   }
@@ -600,16 +623,8 @@ void apply_override(YAML::Node root, const std::string& kv, Context& c) {
 // The coupling models a scene or a body may ask for (docs/coupling.md compares them).
 const std::vector<std::string> couplings = {"bullet", "bullet-explicit", "bullet-shell", "koshizuka-oka"};
 
-Scene parse(const YAML::Node& root, const Context& c) {
-  Scene s;
-  s.file = c.file;
-  Map top(c, root, "");
-  s.name = text(top, "name", std::filesystem::path(c.file).stem().string());
-  s.dimension = integer(top, "dimension", "the dimension", 2, 3, 0);
-  if (!top.has("dimension")) top.missing("dimension", "2 or 3");
-  const int dim = s.dimension;
-
-  // fluid
+// The fluid model and its numerics (fluid:).
+void read_fluid(const Context& c, Map& top, Scene& s) {
   if (!top.has("fluid")) top.missing("fluid", "a mapping with model, spacing, ...");
   Map fluid(c, top["fluid"], "fluid");
   s.fluid.model = choice(fluid, "model", {"isph", "wcsph"}, "isph");
@@ -653,7 +668,11 @@ Scene parse(const YAML::Node& root, const Context& c) {
     fluid["wcsph"];
   }
   fluid.finish();
+}
 
+// The gravity vector, with a warning where it is not Earth's.
+void read_gravity(const Context& c, Map& top, Scene& s) {
+  const int dim = s.dimension;
   s.gravity = vector(top, "gravity", dim, "the gravity vector (m/s^2)",
                      dim == 2 ? std::vector<double>{0, -9.81} : std::vector<double>{0, 0, -9.81});
   s.where["gravity"] = location(c, top.node()["gravity"], "gravity");
@@ -662,16 +681,21 @@ Scene parse(const YAML::Node& root, const Context& c) {
     s.warnings.push_back(fmt::format("{}: gravity: |g| = {:.4g} m/s^2, where Earth's is 9.78 to 9.83 m/s^2{}; ignore this "
                                      "if it is meant",
                                      s.where["gravity"], g, g == 0 ? " (the water will not settle)" : ""));
+}
 
-  // time
+// The run's end and time-step limits (time:).
+void read_time(const Context& c, Map& top, Scene& s) {
   if (!top.has("time")) top.missing("time", "a mapping with end, ...");
   Map time(c, top["time"], "time");
   s.time.end = number(time, "end", "the end time (s)", positive);
   s.time.cfl = number(time, "cfl", "the CFL number (above 1: beyond the advective limit)", {0.0, 2.0, true, false}, 0.2);
   s.time.max_dt = number(time, "max_dt", "the largest time step (s)", positive, 1e-3);
   time.finish();
+}
 
-  // tank
+// The tank: its size, walls and motion, with the spacing checked against it.
+void read_tank(const Context& c, Map& top, Scene& s) {
+  const int dim = s.dimension;
   if (!top.has("tank")) top.missing("tank", "a mapping with size and walls");
   Map tank(c, top["tank"], "tank");
   s.tank.size = vector(tank, "size", dim, "the inner size of the tank (m)");
@@ -686,11 +710,14 @@ Scene parse(const YAML::Node& root, const Context& c) {
   tank.finish();
   const double smallest = *std::min_element(s.tank.size.begin(), s.tank.size.end());
   if (s.fluid.spacing * 2 > smallest)
-    fail(c, fluid.node()["spacing"], "fluid.spacing",
+    fail(c, top.node()["fluid"]["spacing"], "fluid.spacing",
          fmt::format("the spacing {} m leaves fewer than two particles across the tank (smallest side {} m)",
                      s.fluid.spacing, smallest));
+}
 
-  // water
+// The water's regions: boxes in the tank, or the water standing in a container body.
+void read_water(const Context& c, Map& top, Scene& s) {
+  const int dim = s.dimension;
   if (!top.has("water")) top.missing("water", "a list of boxes");
   const YAML::Node water = top["water"];
   s.where["water"] = location(c, water, "water");
@@ -740,8 +767,97 @@ Scene parse(const YAML::Node& root, const Context& c) {
     region.finish();
     s.water.push_back(b);
   }
+}
 
-  // bodies
+// The coupling defaults and the bodies.
+// A body's structure: a mass carried in the shape's frame beside the shape's own.
+void read_structure(const Context& c, Map& m, const std::string& p, int dim, BodySpec& b) {
+  if (m.has("structure")) {
+    Map st(c, m["structure"], p + ".structure");
+    b.structure.mass = number(st, "mass", "the structure's mass (kg)", positive);
+    b.structure.centre = vector(st, "center_of_mass", dim, "the structure's centre of mass in the shape's frame (m)");
+    b.structure.inertia = dim == 2 ? std::vector<double>{number(st, "inertia", "the structure's inertia about its centre of mass, about z (kg m^2)", non_negative, 0.0)}
+                                   : vector(st, "inertia", 3, "the structure's principal inertia about its centre of mass along the shape's axes (kg m^2)", {0, 0, 0});
+    for (double I : b.structure.inertia)
+      if (I < 0) fail(c, st.node()["inertia"], p + ".structure.inertia", "an inertia is not negative");
+    if (dim == 3 && std::count_if(b.structure.centre.begin(), b.structure.centre.end(), [](double x) { return x != 0; }) > 1)
+      fail(c, st.node()["center_of_mass"], p + ".structure.center_of_mass",
+           "in 3D the structure's centre of mass must lie on one of the shape's axes (two of its components 0), so "
+           "that they stay the body's principal axes");
+    st.finish();
+    if (b.shape == "mesh")
+      fail(c, m.node()["structure"], p + ".structure", "a mesh body carries no structure: make it part of the mesh");
+  } else {
+    m["structure"];
+  }
+}
+
+// A body's joint to the world: a hinge (with its spring and damper) or fixed.
+void read_joint(const Context& c, Map& m, const std::string& p, int dim, BodySpec& b) {
+  if (m.has("joint")) {
+    Map j(c, m["joint"], p + ".joint");
+    b.joint.kind = choice(j, "kind", {"hinge", "fixed"}, "");
+    if (b.joint.kind == "hinge") {
+      b.joint.pivot = vector(j, "pivot", dim, "the point the body turns about (m)");
+      b.joint.axis = rotation_axis(j, dim, "the hinge's axis", "body");
+      b.joint.stiffness = number(j, "stiffness", "the torsional spring's stiffness (N m/rad)", non_negative, 0.0);
+      b.joint.damping = number(j, "damping", "the viscous damper's coefficient (N m s/rad)", non_negative, 0.0);
+    }
+    j.finish();
+  } else {
+    m["joint"];
+  }
+}
+
+// One body of bodies:, its coupling defaulting to the scene's.
+BodySpec read_body(const Context& c, const Map& top, Map& m, const std::string& p, Scene& s) {
+  const int dim = s.dimension;
+  BodySpec b;
+  b.name = group_name(m, "/bodies", s.bodies);
+  read_shape(c, m, p, s, b);
+  const bool has_density = m.has("density"), has_mass = m.has("mass");
+  if (!has_density && !has_mass) m.misspelt({"density", "mass"});  // "densty": say so first
+  if (has_density == has_mass)
+    fail(c, has_mass ? m.node()["mass"] : m.node(), p + (has_mass ? ".mass" : ""),
+         "give exactly one of density (kg/m^3) or mass (kg)");
+  if (has_density) b.density = number(m, "density", "the body's density (kg/m^3)", positive);
+  else b.mass = number(m, "mass", "the body's mass (kg)", positive);
+  m["density"], m["mass"];
+  read_structure(c, m, p, dim, b);
+  b.held_until = number(m, "held_until", "the time a stop holds the body where it starts (s)", non_negative, 0.0);
+  b.overlaps = read_overlaps(c, m, p);
+  const bool shape_centre = b.shape == "container" || b.structure.mass > 0;
+  b.position = vector(m, "position", dim, b.shape == "mesh" ? "the position of the mesh file's origin (m)"
+                                          : shape_centre ? "the position of the shape's centre (a container's: the middle of its inner floor) (m)"
+                                                         : "the position of the centre of mass (m)");
+  b.velocity = vector(m, "velocity", dim, "the initial velocity (m/s)", std::vector<double>(dim, 0.0));
+  b.orientation = read_orientation(c, m, p, dim);
+  b.angular_velocity = dim == 2 ? std::vector<double>{0, 0, number(m, "angular_velocity", "the angular velocity about z (rad/s)", {}, 0.0)}
+                                : vector(m, "angular_velocity", 3, "the angular velocity (rad/s)", {0, 0, 0});
+  b.friction = number(m, "friction", "the friction coefficient", non_negative, 0.5);
+  b.restitution = number(m, "restitution", "the restitution coefficient", {0.0, 1.0}, 0.0);
+  read_joint(c, m, p, dim, b);
+  b.coupling = choice(m, "coupling", couplings, s.coupling);
+  const YAML::Node coupling_node = m.has("coupling") ? m.node()["coupling"] : top.node()["coupling"];
+  const std::string coupling_key = m.has("coupling") ? p + ".coupling" : "coupling";
+  if (b.joint.kind != "none" && b.coupling == "koshizuka-oka")
+    fail(c, m.node()["joint"], p + ".joint", "a joint is a Bullet constraint: the body needs coupling bullet or bullet-explicit");
+  if (b.coupling == "koshizuka-oka" && (b.structure.mass > 0 || b.held_until > 0))
+    fail(c, m.node()[b.structure.mass > 0 ? "structure" : "held_until"], p + (b.structure.mass > 0 ? ".structure" : ".held_until"),
+         "a koshizuka-oka body is its particles, of one density, and moves with the water: a structure or a stop "
+         "needs coupling bullet or bullet-explicit");
+  if (b.coupling == "koshizuka-oka" && s.fluid.model != "isph")
+    fail(c, coupling_node, coupling_key,
+         "the koshizuka-oka coupling solves the body's particles in the pressure projection: it needs "
+         "fluid.model: isph (under wcsph use bullet or bullet-explicit)");
+  require_shape_in_tank(c, m, p, s, b);
+  m.finish();
+  s.where[p] = location(c, m.node()["position"], p + ".position");
+  return b;
+}
+
+void read_bodies(const Context& c, Map& top, Scene& s) {
+  const int dim = s.dimension;
   s.coupling = choice(top, "coupling", couplings, "bullet");
   s.coupling_tolerance = number(top, "coupling_tolerance", "the strong coupling's residual, in units of |g|", {0.0, 1.0, true, false}, 1e-3);
   s.coupling_iterations = integer(top, "coupling_iterations", "the strong coupling's sub-iteration limit", 1, 1000, 30);
@@ -753,83 +869,16 @@ Scene parse(const YAML::Node& root, const Context& c) {
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       const std::string p = fmt::format("bodies[{}]", i);
       Map m(c, bodies[i], p);
-      BodySpec b;
-      b.name = group_name(m, "/bodies", s.bodies);
-      read_shape(c, m, p, s, b);
-      const bool has_density = m.has("density"), has_mass = m.has("mass");
-      if (!has_density && !has_mass) m.misspelt({"density", "mass"});  // "densty": say so first
-      if (has_density == has_mass)
-        fail(c, has_mass ? m.node()["mass"] : m.node(), p + (has_mass ? ".mass" : ""),
-             "give exactly one of density (kg/m^3) or mass (kg)");
-      if (has_density) b.density = number(m, "density", "the body's density (kg/m^3)", positive);
-      else b.mass = number(m, "mass", "the body's mass (kg)", positive);
-      m["density"], m["mass"];
-      if (m.has("structure")) {
-        Map st(c, m["structure"], p + ".structure");
-        b.structure.mass = number(st, "mass", "the structure's mass (kg)", positive);
-        b.structure.centre = vector(st, "center_of_mass", dim, "the structure's centre of mass in the shape's frame (m)");
-        b.structure.inertia = dim == 2 ? std::vector<double>{number(st, "inertia", "the structure's inertia about its centre of mass, about z (kg m^2)", non_negative, 0.0)}
-                                       : vector(st, "inertia", 3, "the structure's principal inertia about its centre of mass along the shape's axes (kg m^2)", {0, 0, 0});
-        for (double I : b.structure.inertia)
-          if (I < 0) fail(c, st.node()["inertia"], p + ".structure.inertia", "an inertia is not negative");
-        if (dim == 3 && std::count_if(b.structure.centre.begin(), b.structure.centre.end(), [](double x) { return x != 0; }) > 1)
-          fail(c, st.node()["center_of_mass"], p + ".structure.center_of_mass",
-               "in 3D the structure's centre of mass must lie on one of the shape's axes (two of its components 0), so "
-               "that they stay the body's principal axes");
-        st.finish();
-        if (b.shape == "mesh")
-          fail(c, m.node()["structure"], p + ".structure", "a mesh body carries no structure: make it part of the mesh");
-      } else {
-        m["structure"];
-      }
-      b.held_until = number(m, "held_until", "the time a stop holds the body where it starts (s)", non_negative, 0.0);
-      b.overlaps = read_overlaps(c, m, p);
-      const bool shape_centre = b.shape == "container" || b.structure.mass > 0;
-      b.position = vector(m, "position", dim, b.shape == "mesh" ? "the position of the mesh file's origin (m)"
-                                              : shape_centre ? "the position of the shape's centre (a container's: the middle of its inner floor) (m)"
-                                                             : "the position of the centre of mass (m)");
-      b.velocity = vector(m, "velocity", dim, "the initial velocity (m/s)", std::vector<double>(dim, 0.0));
-      b.orientation = read_orientation(c, m, p, dim);
-      b.angular_velocity = dim == 2 ? std::vector<double>{0, 0, number(m, "angular_velocity", "the angular velocity about z (rad/s)", {}, 0.0)}
-                                    : vector(m, "angular_velocity", 3, "the angular velocity (rad/s)", {0, 0, 0});
-      b.friction = number(m, "friction", "the friction coefficient", non_negative, 0.5);
-      b.restitution = number(m, "restitution", "the restitution coefficient", {0.0, 1.0}, 0.0);
-      if (m.has("joint")) {
-        Map j(c, m["joint"], p + ".joint");
-        b.joint.kind = choice(j, "kind", {"hinge", "fixed"}, "");
-        if (b.joint.kind == "hinge") {
-          b.joint.pivot = vector(j, "pivot", dim, "the point the body turns about (m)");
-          b.joint.axis = rotation_axis(j, dim, "the hinge's axis", "body");
-          b.joint.stiffness = number(j, "stiffness", "the torsional spring's stiffness (N m/rad)", non_negative, 0.0);
-          b.joint.damping = number(j, "damping", "the viscous damper's coefficient (N m s/rad)", non_negative, 0.0);
-        }
-        j.finish();
-      } else {
-        m["joint"];
-      }
-      b.coupling = choice(m, "coupling", couplings, s.coupling);
-      const YAML::Node coupling_node = m.has("coupling") ? m.node()["coupling"] : top.node()["coupling"];
-      const std::string coupling_key = m.has("coupling") ? p + ".coupling" : "coupling";
-      if (b.joint.kind != "none" && b.coupling == "koshizuka-oka")
-        fail(c, m.node()["joint"], p + ".joint", "a joint is a Bullet constraint: the body needs coupling bullet or bullet-explicit");
-      if (b.coupling == "koshizuka-oka" && (b.structure.mass > 0 || b.held_until > 0))
-        fail(c, m.node()[b.structure.mass > 0 ? "structure" : "held_until"], p + (b.structure.mass > 0 ? ".structure" : ".held_until"),
-             "a koshizuka-oka body is its particles, of one density, and moves with the water: a structure or a stop "
-             "needs coupling bullet or bullet-explicit");
-      if (b.coupling == "koshizuka-oka" && s.fluid.model != "isph")
-        fail(c, coupling_node, coupling_key,
-             "the koshizuka-oka coupling solves the body's particles in the pressure projection: it needs "
-             "fluid.model: isph (under wcsph use bullet or bullet-explicit)");
-      require_shape_in_tank(c, m, p, s, b);
-      m.finish();
-      s.where[p] = location(c, m.node()["position"], p + ".position");
-      s.bodies.push_back(b);
+      s.bodies.push_back(read_body(c, top, m, p, s));
     }
   } else {
     top["bodies"];
   }
+}
 
-  // fixed obstacles: walls of particles and static Bullet shapes, built from one geometry
+// Fixed obstacles: walls of particles and static Bullet shapes, built from one geometry.
+void read_obstacles(const Context& c, Map& top, Scene& s) {
+  const int dim = s.dimension;
   if (top.has("obstacles")) {
     const YAML::Node obstacles = top["obstacles"];
     if (!obstacles.IsSequence()) fail(c, obstacles, "obstacles", "expected a list of obstacles, got " + show(obstacles));
@@ -862,8 +911,12 @@ Scene parse(const YAML::Node& root, const Context& c) {
   } else {
     top["obstacles"];
   }
+}
 
-  check_overlap_names(c, top.node(), s);
+// Something to simulate, and water standing in containers only in bodies that are containers.
+void check_containers(const Context& c, Map& top, Scene& s) {
+  const int dim = s.dimension;
+  const YAML::Node water = top.node()["water"];
   if (s.water.empty() && s.bodies.empty())
     fail(c, water, "water", "no water and no bodies: the scene has nothing to simulate");
   // water standing in containers: the body is a container
@@ -883,9 +936,12 @@ Scene parse(const YAML::Node& root, const Context& c) {
       fail(c, water[i]["container"]["depth"], fmt::format("water[{}].container.depth", i),
            fmt::format("{} m of water is less than one particle spacing ({} m)", w.depth, s.fluid.spacing));
   }
+}
 
-  // The reference speed of sound: ten times the largest speed expected, that of a fall through the
-  // water's height, sqrt(2 |g| H) (seed 001; the density then varies by about 1 %), or a body's at the start.
+// The reference speed of sound: ten times the largest speed expected, that of a fall through the
+// water's height, sqrt(2 |g| H) (seed 001; the density then varies by about 1 %), or a body's at the start.
+void default_sound_speed(const Context& c, Map& top, Scene& s) {
+  const int dim = s.dimension;
   if (s.fluid.wcsph.sound_speed == 0) {
     double g2 = 0;
     for (double v : s.gravity) g2 += v * v;
@@ -919,8 +975,11 @@ Scene parse(const YAML::Node& root, const Context& c) {
     else if (s.fluid.model == "wcsph")
       fail(c, top.node(), "fluid.wcsph.sound_speed", "no gravity to set a default from: give the sound speed (m/s)");
   }
+}
 
-  // probes
+// Pressure, water-level, force and contact probes.
+void read_probes(const Context& c, Map& top, Scene& s) {
+  const int dim = s.dimension;
   if (top.has("probes")) {
     const YAML::Node probes = top["probes"];
     if (!probes.IsSequence()) fail(c, probes, "probes", "expected a list of probes, got " + show(probes));
@@ -963,8 +1022,11 @@ Scene parse(const YAML::Node& root, const Context& c) {
   } else {
     top["probes"];
   }
+}
 
-  // wave-absorbing zones
+// Wave-absorbing zones.
+void read_damping_zones(const Context& c, Map& top, Scene& s) {
+  const int dim = s.dimension;
   if (top.has("damping_zones")) {
     const YAML::Node zones = top["damping_zones"];
     if (!zones.IsSequence()) fail(c, zones, "damping_zones", "expected a list of zones, got " + show(zones));
@@ -990,10 +1052,10 @@ Scene parse(const YAML::Node& root, const Context& c) {
   } else {
     top["damping_zones"];
   }
+}
 
-  read_validation(c, top, s);
-
-  // what a moving tank cannot carry yet
+// What a moving tank cannot carry yet.
+void check_tank_motion(const Context& c, Map& top, Scene& s) {
   if (s.tank.motion.kind != "none") {
     const YAML::Node motion = top.node()["tank"]["motion"];
     if (!s.damping_zones.empty())
@@ -1001,8 +1063,10 @@ Scene parse(const YAML::Node& root, const Context& c) {
     if (!s.obstacles.empty())
       fail(c, motion, "tank.motion", "obstacles stand still in space; a moving tank cannot have them yet");
   }
+}
 
-  // health checks
+// The health checks' limits.
+void read_health(const Context& c, Map& top, Scene& s) {
   if (top.has("health")) {
     Map h(c, top["health"], "health");
     s.health.energy_gain = number(h, "energy_gain",
@@ -1016,8 +1080,10 @@ Scene parse(const YAML::Node& root, const Context& c) {
   } else {
     top["health"];
   }
+}
 
-  // output
+// The output file, its interval, fields and checkpoints.
+void read_output(const Context& c, Map& top, Scene& s) {
   static const std::vector<std::string> fields{"position", "velocity", "pressure", "density", "kind"};
   if (top.has("output")) {
     Map out(c, top["output"], "output");
@@ -1048,6 +1114,31 @@ Scene parse(const YAML::Node& root, const Context& c) {
   if (s.output.file.empty()) s.output.file = s.name + ".h5";
   if (std::find(s.output.fields.begin(), s.output.fields.end(), "position") == s.output.fields.end())
     s.output.fields.insert(s.output.fields.begin(), "position");  // frames are unreadable without it
+}
+
+Scene parse(const YAML::Node& root, const Context& c) {
+  Scene s;
+  s.file = c.file;
+  Map top(c, root, "");
+  s.name = text(top, "name", std::filesystem::path(c.file).stem().string());
+  s.dimension = integer(top, "dimension", "the dimension", 2, 3, 0);
+  if (!top.has("dimension")) top.missing("dimension", "2 or 3");
+  read_fluid(c, top, s);
+  read_gravity(c, top, s);
+  read_time(c, top, s);
+  read_tank(c, top, s);
+  read_water(c, top, s);
+  read_bodies(c, top, s);
+  read_obstacles(c, top, s);
+  check_overlap_names(c, top.node(), s);
+  check_containers(c, top, s);
+  default_sound_speed(c, top, s);
+  read_probes(c, top, s);
+  read_damping_zones(c, top, s);
+  read_validation(c, top, s);
+  check_tank_motion(c, top, s);
+  read_health(c, top, s);
+  read_output(c, top, s);
   top.finish();
   return s;
 }
@@ -1111,17 +1202,42 @@ Scene load_scene_text(const std::string& text, const std::string& name, const st
   return load(text, name, overrides);
 }
 
-std::string to_yaml(const Scene& s) {
-  YAML::Emitter e;
-  auto vec = [&](const std::vector<double>& v) {
-    e << YAML::Flow << YAML::BeginSeq;
-    for (double x : v) e << x;
-    e << YAML::EndSeq;
-  };
-  e.SetDoublePrecision(12);
-  e << YAML::BeginMap;
-  e << YAML::Key << "name" << YAML::Value << s.name;
-  e << YAML::Key << "dimension" << YAML::Value << s.dimension;
+namespace {
+
+// A list of numbers, on one line.
+void emit_list(YAML::Emitter& e, const std::vector<double>& v) {
+  e << YAML::Flow << YAML::BeginSeq;
+  for (double x : v) e << x;
+  e << YAML::EndSeq;
+}
+
+// A body's or an obstacle's shape, as the loader reads it.
+void emit_shape(YAML::Emitter& e, const BodySpec& b) {
+    e << YAML::Key << "shape" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << b.shape << YAML::Value;
+    if (b.shape == "box" || b.shape == "rectangle") emit_list(e, b.size);
+    else if (b.shape == "mesh")
+      e << YAML::BeginMap << YAML::Key << "file" << YAML::Value << b.mesh_file << YAML::Key << "scale" << YAML::Value
+        << b.mesh_scale << YAML::EndMap;
+    else if (b.shape == "cylinder")
+      e << YAML::BeginMap << YAML::Key << "radius" << YAML::Value << b.size[0] << YAML::Key << "length" << YAML::Value
+        << b.size[1] << YAML::EndMap;
+    else if (b.shape == "container") {
+      e << YAML::BeginMap << YAML::Key << "inner" << YAML::Value;
+      emit_list(e, std::vector<double>(b.size.begin(), b.size.end() - 1));
+      e << YAML::Key << "wall" << YAML::Value << b.size.back() << YAML::EndMap;
+    } else e << b.size[0];
+    e << YAML::EndMap;
+  }
+
+// An orientation: an angle about z in 2D, a quaternion (w, x, y, z) in 3D.
+void emit_orientation(YAML::Emitter& e, const Scene& s, const BodySpec& b) {
+    e << YAML::Key << "orientation" << YAML::Value;
+    if (s.dimension == 2) e << 2 * std::atan2(b.orientation[3], b.orientation[0]);
+    else emit_list(e, b.orientation);
+  }
+
+// The fluid model and its numerics.
+void emit_fluid(YAML::Emitter& e, const Scene& s) {
   e << YAML::Key << "fluid" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "model" << YAML::Value << s.fluid.model;
   e << YAML::Key << "density" << YAML::Value << s.fluid.density;
@@ -1149,18 +1265,15 @@ std::string to_yaml(const Scene& s) {
   e << YAML::Key << "diffusion_coefficient" << YAML::Value << s.fluid.wcsph.diffusion_coefficient;
   e << YAML::Key << "cfl" << YAML::Value << s.fluid.wcsph.cfl;
   e << YAML::EndMap << YAML::EndMap;
-  e << YAML::Key << "gravity" << YAML::Value;
-  vec(s.gravity);
-  e << YAML::Key << "time" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "end" << YAML::Value << s.time.end;
-  e << YAML::Key << "cfl" << YAML::Value << s.time.cfl;
-  e << YAML::Key << "max_dt" << YAML::Value << s.time.max_dt;
-  e << YAML::EndMap;
+}
+
+// The tank, with its motion.
+void emit_tank(YAML::Emitter& e, const Scene& s) {
   e << YAML::Key << "tank" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "origin" << YAML::Value;
-  vec(s.tank.origin);
+  emit_list(e, s.tank.origin);
   e << YAML::Key << "size" << YAML::Value;
-  vec(s.tank.size);
+  emit_list(e, s.tank.size);
   e << YAML::Key << "walls" << YAML::Value << YAML::Flow << s.tank.walls;
   if (s.tank.wall_layers > 0) e << YAML::Key << "wall_layers" << YAML::Value << s.tank.wall_layers;
   if (const auto& mo = s.tank.motion; mo.kind != "none") {
@@ -1172,14 +1285,14 @@ std::string to_yaml(const Scene& s) {
     }
     if (mo.kind == "harmonic_translation") {
       e << YAML::Key << "direction" << YAML::Value;
-      vec(mo.direction);
+      emit_list(e, mo.direction);
     }
     if (rotation) {
       e << YAML::Key << "pivot" << YAML::Value;
-      vec(mo.pivot);
+      emit_list(e, mo.pivot);
       if (s.dimension == 3) {
         e << YAML::Key << "axis" << YAML::Value;
-        vec(mo.axis);
+        emit_list(e, mo.axis);
       }
     }
     if (mo.kind != "table") {
@@ -1189,6 +1302,10 @@ std::string to_yaml(const Scene& s) {
     e << YAML::EndMap;
   }
   e << YAML::EndMap;
+}
+
+// The water's regions.
+void emit_water(YAML::Emitter& e, const Scene& s) {
   e << YAML::Key << "water" << YAML::Value << YAML::BeginSeq;
   for (const auto& b : s.water) {
     if (!b.container.empty()) {
@@ -1198,33 +1315,16 @@ std::string to_yaml(const Scene& s) {
     }
     e << YAML::BeginMap << YAML::Key << "box" << YAML::Value << YAML::BeginMap;
     e << YAML::Key << "min" << YAML::Value;
-    vec(b.min);
+    emit_list(e, b.min);
     e << YAML::Key << "max" << YAML::Value;
-    vec(b.max);
+    emit_list(e, b.max);
     e << YAML::EndMap << YAML::EndMap;
   }
   e << YAML::EndSeq;
-  const auto shape = [&](const BodySpec& b) {
-    e << YAML::Key << "shape" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << b.shape << YAML::Value;
-    if (b.shape == "box" || b.shape == "rectangle") vec(b.size);
-    else if (b.shape == "mesh")
-      e << YAML::BeginMap << YAML::Key << "file" << YAML::Value << b.mesh_file << YAML::Key << "scale" << YAML::Value
-        << b.mesh_scale << YAML::EndMap;
-    else if (b.shape == "cylinder")
-      e << YAML::BeginMap << YAML::Key << "radius" << YAML::Value << b.size[0] << YAML::Key << "length" << YAML::Value
-        << b.size[1] << YAML::EndMap;
-    else if (b.shape == "container") {
-      e << YAML::BeginMap << YAML::Key << "inner" << YAML::Value;
-      vec(std::vector<double>(b.size.begin(), b.size.end() - 1));
-      e << YAML::Key << "wall" << YAML::Value << b.size.back() << YAML::EndMap;
-    } else e << b.size[0];
-    e << YAML::EndMap;
-  };
-  const auto orientation = [&](const BodySpec& b) {
-    e << YAML::Key << "orientation" << YAML::Value;
-    if (s.dimension == 2) e << 2 * std::atan2(b.orientation[3], b.orientation[0]);
-    else vec(b.orientation);
-  };
+}
+
+// The coupling defaults and the bodies.
+void emit_bodies(YAML::Emitter& e, const Scene& s) {
   if (!s.bodies.empty()) {
     e << YAML::Key << "coupling" << YAML::Value << s.coupling;
     e << YAML::Key << "coupling_tolerance" << YAML::Value << s.coupling_tolerance;
@@ -1233,28 +1333,28 @@ std::string to_yaml(const Scene& s) {
     e << YAML::Key << "bodies" << YAML::Value << YAML::BeginSeq;
     for (const auto& b : s.bodies) {
       e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << b.name;
-      shape(b);
+      emit_shape(e, b);
       if (b.density > 0) e << YAML::Key << "density" << YAML::Value << b.density;
       else e << YAML::Key << "mass" << YAML::Value << b.mass;
       if (b.structure.mass > 0) {
         e << YAML::Key << "structure" << YAML::Value << YAML::BeginMap << YAML::Key << "mass" << YAML::Value << b.structure.mass;
         e << YAML::Key << "center_of_mass" << YAML::Value;
-        vec(b.structure.centre);
+        emit_list(e, b.structure.centre);
         e << YAML::Key << "inertia" << YAML::Value;
         if (s.dimension == 2) e << b.structure.inertia[0];
-        else vec(b.structure.inertia);
+        else emit_list(e, b.structure.inertia);
         e << YAML::EndMap;
       }
       if (b.held_until > 0) e << YAML::Key << "held_until" << YAML::Value << b.held_until;
       if (!b.overlaps.empty()) e << YAML::Key << "overlaps" << YAML::Value << YAML::Flow << b.overlaps;
       e << YAML::Key << "position" << YAML::Value;
-      vec(b.position);
+      emit_list(e, b.position);
       e << YAML::Key << "velocity" << YAML::Value;
-      vec(b.velocity);
-      orientation(b);
+      emit_list(e, b.velocity);
+      emit_orientation(e, s, b);
       e << YAML::Key << "angular_velocity" << YAML::Value;
       if (s.dimension == 2) e << b.angular_velocity[2];
-      else vec(b.angular_velocity);
+      else emit_list(e, b.angular_velocity);
       e << YAML::Key << "friction" << YAML::Value << b.friction;
       e << YAML::Key << "restitution" << YAML::Value << b.restitution;
       e << YAML::Key << "coupling" << YAML::Value << b.coupling;
@@ -1264,10 +1364,10 @@ std::string to_yaml(const Scene& s) {
       if (b.joint.kind == "fixed") e << YAML::EndMap;
       if (b.joint.kind == "hinge") {
         e << YAML::Key << "pivot" << YAML::Value;
-        vec(b.joint.pivot);
+        emit_list(e, b.joint.pivot);
         if (s.dimension == 3) {
           e << YAML::Key << "axis" << YAML::Value;
-          vec(b.joint.axis);
+          emit_list(e, b.joint.axis);
         }
         e << YAML::Key << "stiffness" << YAML::Value << b.joint.stiffness;
         e << YAML::Key << "damping" << YAML::Value << b.joint.damping << YAML::EndMap;
@@ -1276,15 +1376,19 @@ std::string to_yaml(const Scene& s) {
     }
     e << YAML::EndSeq;
   }
+}
+
+// The fixed obstacles (and a 2D scene's depth where no body gave it).
+void emit_obstacles(YAML::Emitter& e, const Scene& s) {
   if (!s.obstacles.empty()) {
     if (s.dimension == 2 && s.bodies.empty()) e << YAML::Key << "depth" << YAML::Value << s.depth;
     e << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
     for (const auto& b : s.obstacles) {
       e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << b.name;
-      shape(b);
+      emit_shape(e, b);
       e << YAML::Key << "position" << YAML::Value;
-      vec(b.position);
-      orientation(b);
+      emit_list(e, b.position);
+      emit_orientation(e, s, b);
       e << YAML::Key << "friction" << YAML::Value << b.friction;
       e << YAML::Key << "restitution" << YAML::Value << b.restitution;
       if (!b.overlaps.empty()) e << YAML::Key << "overlaps" << YAML::Value << YAML::Flow << b.overlaps;
@@ -1292,6 +1396,10 @@ std::string to_yaml(const Scene& s) {
     }
     e << YAML::EndSeq;
   }
+}
+
+// The probes.
+void emit_probes(YAML::Emitter& e, const Scene& s) {
   if (!s.probes.empty()) {
     e << YAML::Key << "probes" << YAML::Value << YAML::BeginSeq;
     for (const auto& p : s.probes) {
@@ -1304,27 +1412,35 @@ std::string to_yaml(const Scene& s) {
         continue;
       }
       e << YAML::Key << "position" << YAML::Value;
-      vec(p.position);
+      emit_list(e, p.position);
       if (!p.to.empty()) {
         e << YAML::Key << "to" << YAML::Value;
-        vec(p.to);
+        emit_list(e, p.to);
       }
       e << YAML::EndMap;
     }
     e << YAML::EndSeq;
   }
+}
+
+// The wave-absorbing zones.
+void emit_damping_zones(YAML::Emitter& e, const Scene& s) {
   if (!s.damping_zones.empty()) {
     e << YAML::Key << "damping_zones" << YAML::Value << YAML::BeginSeq;
     for (const auto& z : s.damping_zones) {
       e << YAML::BeginMap << YAML::Key << "start" << YAML::Value;
-      vec(z.start);
+      emit_list(e, z.start);
       e << YAML::Key << "end" << YAML::Value;
-      vec(z.end);
+      emit_list(e, z.end);
       e << YAML::Key << "rate" << YAML::Value << z.rate;
       e << YAML::EndMap;
     }
     e << YAML::EndSeq;
   }
+}
+
+// The validation entries.
+void emit_validation(YAML::Emitter& e, const Scene& s) {
   if (!s.validation.empty()) {
     const char* axes[] = {"x", "y", "z"};
     e << YAML::Key << "validation" << YAML::Value << YAML::BeginSeq;
@@ -1341,7 +1457,7 @@ std::string to_yaml(const Scene& s) {
         if (v.value == "position" || v.value == "velocity") e << YAML::Key << "component" << YAML::Value << axes[v.axis];
         if (v.value == "angle" && s.dimension == 3) {
           e << YAML::Key << "axis" << YAML::Value;
-          vec(v.angle_axis);
+          emit_list(e, v.angle_axis);
         }
       } else {
         e << YAML::Key << "draft" << YAML::Value << v.body;
@@ -1357,12 +1473,16 @@ std::string to_yaml(const Scene& s) {
         e << YAML::Key << "value_scale" << YAML::Value << v.value_scale;
       }
       e << YAML::EndMap << YAML::Key << "window" << YAML::Value;
-      vec({v.from, v.to});
+      emit_list(e, {v.from, v.to});
       e << YAML::Key << "error" << YAML::Value << v.measure << YAML::Key << "relative" << YAML::Value << v.relative;
       e << YAML::Key << "tolerance" << YAML::Value << v.tolerance << YAML::EndMap;
     }
     e << YAML::EndSeq;
   }
+}
+
+// The health checks' limits and the output.
+void emit_health_and_output(YAML::Emitter& e, const Scene& s) {
   e << YAML::Key << "health" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "energy_gain" << YAML::Value << s.health.energy_gain;
   e << YAML::Key << "through_walls" << YAML::Value << s.health.through_walls;
@@ -1377,6 +1497,32 @@ std::string to_yaml(const Scene& s) {
     else e << s.output.checkpoint_every;
   }
   e << YAML::EndMap;
+}
+
+}  // namespace
+
+std::string to_yaml(const Scene& s) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(12);
+  e << YAML::BeginMap;
+  e << YAML::Key << "name" << YAML::Value << s.name;
+  e << YAML::Key << "dimension" << YAML::Value << s.dimension;
+  emit_fluid(e, s);
+  e << YAML::Key << "gravity" << YAML::Value;
+  emit_list(e, s.gravity);
+  e << YAML::Key << "time" << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "end" << YAML::Value << s.time.end;
+  e << YAML::Key << "cfl" << YAML::Value << s.time.cfl;
+  e << YAML::Key << "max_dt" << YAML::Value << s.time.max_dt;
+  e << YAML::EndMap;
+  emit_tank(e, s);
+  emit_water(e, s);
+  emit_bodies(e, s);
+  emit_obstacles(e, s);
+  emit_probes(e, s);
+  emit_damping_zones(e, s);
+  emit_validation(e, s);
+  emit_health_and_output(e, s);
   e << YAML::EndMap;
   return std::string(e.c_str()) + "\n";
 }

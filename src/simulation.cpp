@@ -15,7 +15,6 @@
 
 #include "probes.hpp"
 #include "sph.hpp"
-#include "tank.hpp"
 
 namespace flotsam {
 
@@ -60,11 +59,29 @@ Simulation<Dim>::Simulation(const Scene& scene)
     : scene_(scene),
       kernel_(kernel_type(scene.fluid.kernel), scene.fluid.smoothing_ratio * scene.fluid.spacing),
       validation_(scene_) {
-  const double dx = scene.fluid.spacing;
-  const double rho0 = scene.fluid.density;
   const Vec<Dim> g = to_vec<Dim>(scene.gravity);
   up_ = g.norm() > 0 ? Vec<Dim>(-g / g.norm()) : Vec<Dim>(Vec<Dim>::Unit(Dim - 1));
+  const Tank<Dim> tank = build_tank();
+  add_initial_water(tank);
+  add_tank_walls(particles_, tank, scene.fluid.spacing);
+  add_bodies(tank);
+  if (!scene.water.empty() && particles_.count(ParticleKind::water) == 0)
+    throw SceneError(fmt::format("{}: water: its regions hold no water particle at spacing {} m (each lies inside a body "
+                                 "or off the tank's lattice); give water: [] for a scene that is meant to have none",
+                                 scene.at("water"), scene.fluid.spacing));
+  if (tank_motion_.moves()) place_moving_walls();
+  set_particle_mass();
+  set_domain(tank);
+  if (scene.fluid.model == "wcsph") build_wcsph();
+  else build_isph();
+  start_energy_watch(tank);
+  index_probes();
+}
 
+template <int Dim>
+Tank<Dim> Simulation<Dim>::build_tank() {
+  const double dx = scene_.fluid.spacing;
+  const Scene& scene = scene_;
   Tank<Dim> tank;
   tank.origin = to_vec<Dim>(scene.tank.origin);
   // The tank holds a whole number of spacings along each axis (the nearest to the scene's size): the
@@ -77,7 +94,13 @@ Simulation<Dim>::Simulation(const Scene& scene)
   for (int w = 0; w < 2 * Dim; ++w)
     tank.wall[w] = scene.tank.walled(names[w]);
   tank.layers = scene.tank.wall_layers > 0 ? scene.tank.wall_layers : wall_layers_for(kernel_.support(), dx);
+  return tank;
+}
 
+template <int Dim>
+void Simulation<Dim>::add_initial_water(const Tank<Dim>& tank) {
+  const double dx = scene_.fluid.spacing;
+  const Scene& scene = scene_;
   std::vector<Box<Dim>> boxes;
   for (const auto& b : scene.water)
     if (b.container.empty()) boxes.push_back({to_vec<Dim>(b.min), to_vec<Dim>(b.max)});
@@ -98,46 +121,59 @@ Simulation<Dim>::Simulation(const Scene& scene)
       });
     });
   }
-  add_tank_walls(particles_, tank, dx);
-  if (!scene.bodies.empty() || !scene.obstacles.empty()) {
-    const std::vector<RigidBodyInput> inputs = rigid_body_inputs<Dim>(scene);
-    std::vector<bool> walls(2 * Dim);
-    for (int w = 0; w < 2 * Dim; ++w) walls[w] = tank.wall[w];
-    bodies_ = std::make_unique<RigidBodies<Dim>>(inputs, g, scene.depth, dx, tank.origin,
-                                                 tank.size, walls, scene.tank.motion.kind != "none");
-    bodies_->add_particles(particles_, kernel_.support());
-    // water standing in containers, added after the bodies' particles took their room
-    for (const auto& w : scene.water)
-      if (!w.container.empty()) {
-        const auto at = std::find_if(scene.bodies.begin(), scene.bodies.end(), [&](const auto& b) { return b.name == w.container; });
-        bodies_->fill_container(particles_, static_cast<std::size_t>(at - scene.bodies.begin()), w.depth, up_);
-      }
-  }
-  if (!scene.water.empty() && particles_.count(ParticleKind::water) == 0)
-    throw SceneError(fmt::format("{}: water: its regions hold no water particle at spacing {} m (each lies inside a body "
-                                 "or off the tank's lattice); give water: [] for a scene that is meant to have none",
-                                 scene.at("water"), dx));
-  if (tank_motion_.moves()) {
-    // the walls' rest positions and normals, which the motion moves
-    for (std::size_t i = 0; i < particles_.size(); ++i)
-      if (particles_.kind[i] == ParticleKind::wall) {
-        particles_.local[i] = particles_.position[i];
-        particles_.local_normal[i] = particles_.normal[i];
-      }
-    tank_motion_.place_walls(particles_, 0.0, 0.0);
-    if (bodies_) {  // Bullet's slabs where the tank stands at t = 0, with no velocity from getting there
-      const auto f = tank_motion_.frame(0.0);
-      bodies_->move_tank(f.c, f.d, f.R, true);
+}
+
+template <int Dim>
+void Simulation<Dim>::add_bodies(const Tank<Dim>& tank) {
+  const Scene& scene = scene_;
+  if (scene.bodies.empty() && scene.obstacles.empty()) return;
+  const double dx = scene.fluid.spacing;
+  const Vec<Dim> g = to_vec<Dim>(scene.gravity);
+  const std::vector<RigidBodyInput> inputs = rigid_body_inputs<Dim>(scene);
+  std::vector<bool> walls(2 * Dim);
+  for (int w = 0; w < 2 * Dim; ++w) walls[w] = tank.wall[w];
+  bodies_ = std::make_unique<RigidBodies<Dim>>(inputs, g, scene.depth, dx, tank.origin,
+                                               tank.size, walls, scene.tank.motion.kind != "none");
+  bodies_->add_particles(particles_, kernel_.support());
+  // water standing in containers, added after the bodies' particles took their room
+  for (const auto& w : scene.water)
+    if (!w.container.empty()) {
+      const auto at = std::find_if(scene.bodies.begin(), scene.bodies.end(), [&](const auto& b) { return b.name == w.container; });
+      bodies_->fill_container(particles_, static_cast<std::size_t>(at - scene.bodies.begin()), w.depth, up_);
     }
+}
+
+// The walls' rest positions and normals, which the motion moves.
+template <int Dim>
+void Simulation<Dim>::place_moving_walls() {
+  for (std::size_t i = 0; i < particles_.size(); ++i)
+    if (particles_.kind[i] == ParticleKind::wall) {
+      particles_.local[i] = particles_.position[i];
+      particles_.local_normal[i] = particles_.normal[i];
+    }
+  tank_motion_.place_walls(particles_, 0.0, 0.0);
+  if (bodies_) {  // Bullet's slabs where the tank stands at t = 0, with no velocity from getting there
+    const auto f = tank_motion_.frame(0.0);
+    bodies_->move_tank(f.c, f.d, f.R, true);
   }
+}
+
+template <int Dim>
+void Simulation<Dim>::set_particle_mass() {
+  const double rho0 = scene_.fluid.density;
   // Mass from the lattice sum, so that the resting lattice has summation density rho0 exactly.
-  particles_.mass = rho0 / lattice_kernel_sum(kernel_, dx);
+  particles_.mass = rho0 / lattice_kernel_sum(kernel_, scene_.fluid.spacing);
   particles_.volume = particles_.mass / rho0;
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     if (particles_.kind[i] != ParticleKind::water) particles_.density[i] = rho0;  // walls are not summed
     if (!is_solid(particles_.kind[i])) particles_.material_density[i] = rho0;
   }
 
+}
+
+template <int Dim>
+void Simulation<Dim>::set_domain(const Tank<Dim>& tank) {
+  const double dx = scene_.fluid.spacing;
   // The domain a particle may not leave: the tank with its walls, and three times the tank's size
   // beyond an open side (splash leaves an open top and falls back).
   for (int d = 0; d < Dim; ++d) {
@@ -150,58 +186,68 @@ Simulation<Dim>::Simulation(const Scene& scene)
     interior_lo_[d] = tank.origin[d], interior_hi_[d] = tank.origin[d] + tank.size[d];
     walled_[2 * d] = tank.wall[2 * d], walled_[2 * d + 1] = tank.wall[2 * d + 1];
   }
+}
 
-  const double skin = scene.fluid.neighbour_skin * kernel_.h();
-  const bool bullet = bodies_ && bodies_->has_bullet();
-  if (scene.fluid.model == "wcsph") {
-    if (bodies_ && (bodies_->any_passive() || bodies_->any_projected()))  // the scene's validation says so first, with the file and line
-      throw std::runtime_error("the koshizuka-oka coupling and a body solved in the projection need fluid.model: isph");
-    WcsphParameters<Dim> par;
-    par.eos = {rho0, scene.fluid.wcsph.sound_speed, 7.0};
-    par.nu = scene.fluid.viscosity;
-    par.gravity = g;
-    par.artificial_viscosity = scene.fluid.wcsph.artificial_viscosity;
-    const auto& dd = scene.fluid.wcsph.density_diffusion;
-    par.diffusion = dd == "antuono"              ? DensityDiffusion::antuono
-                    : dd == "molteni_colagrossi" ? DensityDiffusion::molteni_colagrossi
-                                                 : DensityDiffusion::none;
-    par.delta = scene.fluid.wcsph.diffusion_coefficient;
-    par.cfl = scene.fluid.wcsph.cfl;
-    par.max_dt = scene.time.max_dt;
-    par.body_reactions = bullet;
-    wcsph_ = std::make_unique<Wcsph<Dim>>(particles_, kernel_, par, skin);
-    wcsph_->hydrostatic_start();
-    assemble_wcsph_stages();
-    wcsph_->neighbour_search();
-  } else {
-    IsphParameters<Dim> par;
-    par.rho0 = rho0;
-    par.nu = scene.fluid.viscosity;
-    par.gravity = g;
-    par.alpha = scene.fluid.pressure_poisson.relaxation;
-    par.beta = scene.fluid.free_surface_threshold;
-    par.solver = scene.fluid.pressure_poisson.solver == "cholmod" ? PressureSolverType::cholmod : PressureSolverType::cg;
-    par.two_level = scene.fluid.pressure_poisson.preconditioner != "jacobi";
-    par.additive = scene.fluid.pressure_poisson.preconditioner == "two_level_additive";
-    par.tolerance = scene.fluid.pressure_poisson.tolerance;
-    par.max_iterations = scene.fluid.pressure_poisson.max_iterations;
-    par.time_step.cfl = scene.time.cfl;
-    par.time_step.max_dt = scene.time.max_dt;
-    par.shifting = scene.fluid.shifting;
-    par.smagorinsky = scene.fluid.turbulence == "smagorinsky" ? scene.fluid.smagorinsky_constant : 0.0;
-    par.body_reactions = bullet;
-    for (const auto& b : scene.bodies) par.walled_bodies.push_back(b.shape == "container");
-    par.walled_bodies.resize(scene.bodies.size() + scene.obstacles.size(), 1);  // obstacles are walls
-    if (bodies_)
-      for (const auto& b : bodies_->bodies())
-        par.body_masses.push_back(b.input.obstacle ? std::numeric_limits<double>::infinity()
-                                                   : b.mass / (Dim == 2 ? scene.depth : 1.0));
-    isph_ = std::make_unique<Isph<Dim>>(particles_, kernel_, par, skin);
-    assemble_isph_stages();
-    // Density and free surface of the initial state, for frame 0.
-    isph_->neighbour_search();
-    isph_->density_and_free_surface();
-  }
+template <int Dim>
+void Simulation<Dim>::build_wcsph() {
+  const Scene& scene = scene_;
+  if (bodies_ && (bodies_->any_passive() || bodies_->any_projected()))  // the scene's validation says so first, with the file and line
+    throw std::runtime_error("the koshizuka-oka coupling and a body solved in the projection need fluid.model: isph");
+  WcsphParameters<Dim> par;
+  par.eos = {scene.fluid.density, scene.fluid.wcsph.sound_speed, 7.0};
+  par.nu = scene.fluid.viscosity;
+  par.gravity = to_vec<Dim>(scene.gravity);
+  par.artificial_viscosity = scene.fluid.wcsph.artificial_viscosity;
+  const auto& dd = scene.fluid.wcsph.density_diffusion;
+  par.diffusion = dd == "antuono"              ? DensityDiffusion::antuono
+                  : dd == "molteni_colagrossi" ? DensityDiffusion::molteni_colagrossi
+                                               : DensityDiffusion::none;
+  par.delta = scene.fluid.wcsph.diffusion_coefficient;
+  par.cfl = scene.fluid.wcsph.cfl;
+  par.max_dt = scene.time.max_dt;
+  par.body_reactions = bodies_ && bodies_->has_bullet();
+  wcsph_ = std::make_unique<Wcsph<Dim>>(particles_, kernel_, par, scene.fluid.neighbour_skin * kernel_.h());
+  wcsph_->hydrostatic_start();
+  assemble_wcsph_stages();
+  wcsph_->neighbour_search();
+}
+
+template <int Dim>
+void Simulation<Dim>::build_isph() {
+  const Scene& scene = scene_;
+  IsphParameters<Dim> par;
+  par.rho0 = scene.fluid.density;
+  par.nu = scene.fluid.viscosity;
+  par.gravity = to_vec<Dim>(scene.gravity);
+  par.alpha = scene.fluid.pressure_poisson.relaxation;
+  par.beta = scene.fluid.free_surface_threshold;
+  par.solver = scene.fluid.pressure_poisson.solver == "cholmod" ? PressureSolverType::cholmod : PressureSolverType::cg;
+  par.two_level = scene.fluid.pressure_poisson.preconditioner != "jacobi";
+  par.additive = scene.fluid.pressure_poisson.preconditioner == "two_level_additive";
+  par.tolerance = scene.fluid.pressure_poisson.tolerance;
+  par.max_iterations = scene.fluid.pressure_poisson.max_iterations;
+  par.time_step.cfl = scene.time.cfl;
+  par.time_step.max_dt = scene.time.max_dt;
+  par.shifting = scene.fluid.shifting;
+  par.smagorinsky = scene.fluid.turbulence == "smagorinsky" ? scene.fluid.smagorinsky_constant : 0.0;
+  par.body_reactions = bodies_ && bodies_->has_bullet();
+  for (const auto& b : scene.bodies) par.walled_bodies.push_back(b.shape == "container");
+  par.walled_bodies.resize(scene.bodies.size() + scene.obstacles.size(), 1);  // obstacles are walls
+  if (bodies_)
+    for (const auto& b : bodies_->bodies())
+      par.body_masses.push_back(b.input.obstacle ? std::numeric_limits<double>::infinity()
+                                                 : b.mass / (Dim == 2 ? scene.depth : 1.0));
+  isph_ = std::make_unique<Isph<Dim>>(particles_, kernel_, par, scene.fluid.neighbour_skin * kernel_.h());
+  assemble_isph_stages();
+  // Density and free surface of the initial state, for frame 0.
+  isph_->neighbour_search();
+  isph_->density_and_free_surface();
+}
+
+template <int Dim>
+void Simulation<Dim>::start_energy_watch(const Tank<Dim>& tank) {
+  const Scene& scene = scene_;
+  const Vec<Dim> g = to_vec<Dim>(scene.gravity);
   // The energy watch: what the water and bodies hold at the start, and above the tank's floor (its
   // corner lowest in gravity), the scale of a gain. A moving tank's walls do work: not watched.
   if (tank_motion_.moves()) {
@@ -225,6 +271,12 @@ Simulation<Dim>::Simulation(const Scene& scene)
     }
     energy_scale_ = energy_start_ - mass * floor;
   }
+}
+
+// Where each probe reads: its point, or the obstacle (and body) whose force it reads.
+template <int Dim>
+void Simulation<Dim>::index_probes() {
+  const Scene& scene = scene_;
   std::size_t columns = 0;
   for (const auto& probe : scene.probes) {
     const bool force = probe.reads_force();

@@ -15,6 +15,7 @@
 #include "particles.hpp"
 #include "scene.hpp"
 #include "stage.hpp"
+#include "tank.hpp"
 #include "tank_motion.hpp"
 #include "validation.hpp"
 
@@ -118,6 +119,17 @@ class Simulation {
   void measure_energy(bool on) { measure_energy_ = on; }
 
  private:
+  // Building the run from the scene, in this order (the constructor)
+  Tank<Dim> build_tank();  // the scene's tank on whole spacings
+  void add_initial_water(const Tank<Dim>& tank);  // the boxes' water, in a tank turned at t = 0 too
+  void add_bodies(const Tank<Dim>& tank);  // the bodies' and obstacles' particles and Bullet's world
+  void place_moving_walls();
+  void set_particle_mass();  // from the lattice sum, so that the resting lattice has density rho0
+  void set_domain(const Tank<Dim>& tank);  // the region a particle may not leave
+  void build_wcsph();
+  void build_isph();
+  void start_energy_watch(const Tank<Dim>& tank);
+  void index_probes();
   void assemble_isph_stages();
   void assemble_wcsph_stages();
   void solve_coupled(Isph<Dim>& f);  // a strong coupling's pressure solve, its CG iterations counted

@@ -187,24 +187,52 @@ std::string csv_cell(const std::string& s) {
 
 std::string value_of(const std::string& override_kv) { return override_kv.substr(override_kv.find('=') + 1); }
 
-}  // namespace
-
-int run_study(const Study& study, const std::string& program) {
-  namespace fs = std::filesystem;
-  fs::create_directories(study.output);
-  const auto combos = study.combinations();
-  const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
-  const int parallel = study.parallel > 0 ? study.parallel : static_cast<int>(std::max(1L, cores / study.threads));
-  fmt::print("study {}: {} runs of {} ({} at once, {} thread{} each) -> {}/\n", study.name, combos.size(), study.scene,
-             parallel, study.threads, study.threads > 1 ? "s" : "", study.output);
-  // the children time themselves as the benchmarks do: threads that sleep when idle
+// The children's environment: this one's, with threads that sleep when idle, as the benchmarks time.
+std::vector<std::string> child_environment() {
   std::vector<std::string> env;
   for (char** e = environ; *e; ++e) env.emplace_back(*e);
   if (!std::getenv("OMP_WAIT_POLICY")) env.emplace_back("OMP_WAIT_POLICY=passive");
+  return env;
+}
+
+// Starts one run of the study, its output and log in the study's directory.
+pid_t spawn_run(const std::string& program, const Study& study, const RunRecord& r, std::vector<char*>& envp) {
+  std::vector<std::string> args{program, "run", study.scene, "--threads", std::to_string(study.threads), "-o", r.output,
+                                "--overwrite"};  // the study's own directory: a study run again replaces its runs
+  for (const auto& o : r.overrides) args.insert(args.end(), {"--set", o});
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, r.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw std::runtime_error(fmt::format("cannot start {}: {}", program, std::strerror(rc)));
+  return pid;
+}
+
+void print_finished(const RunRecord& r, std::size_t k, std::size_t count, const Study& study) {
+  fmt::print("  run {:3d}/{} {:<48} {:8.1f} s  {}\n", k + 1, count,
+             fmt::format("{}", fmt::join(r.overrides.begin() + static_cast<std::ptrdiff_t>(study.fixed.size()),
+                                         r.overrides.end(), " ")),
+             r.wall,
+             r.status == 0   ? "ok"
+             : r.status == 4 ? "finished, a validation entry failed"
+             : r.status < 0  ? "killed by a signal"
+                             : fmt::format("stopped (exit status {}; {})", r.status, r.log));
+}
+
+// Runs every combination, `parallel` at once.
+std::vector<RunRecord> run_all(const Study& study, const std::string& program, int parallel) {
+  namespace fs = std::filesystem;
+  const auto combos = study.combinations();
+  std::vector<std::string> env = child_environment();
   std::vector<char*> envp;
   for (auto& e : env) envp.push_back(e.data());
   envp.push_back(nullptr);
-
   std::vector<RunRecord> runs(combos.size());
   std::map<pid_t, std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;
   std::size_t next = 0, done = 0;
@@ -214,21 +242,7 @@ int run_study(const Study& study, const std::string& program) {
       r.overrides = combos[next];
       r.output = (fs::path(study.output) / fmt::format("run_{:03d}.h5", next + 1)).string();
       r.log = (fs::path(study.output) / fmt::format("run_{:03d}.log", next + 1)).string();
-      std::vector<std::string> args{program, "run", study.scene, "--threads", std::to_string(study.threads), "-o", r.output,
-                                    "--overwrite"};  // the study's own directory: a study run again replaces its runs
-      for (const auto& o : r.overrides) args.insert(args.end(), {"--set", o});
-      std::vector<char*> argv;
-      for (auto& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      posix_spawn_file_actions_t actions;
-      posix_spawn_file_actions_init(&actions);
-      posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, r.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-      pid_t pid = 0;
-      const int rc = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv.data(), envp.data());
-      posix_spawn_file_actions_destroy(&actions);
-      if (rc != 0) throw std::runtime_error(fmt::format("cannot start {}: {}", program, std::strerror(rc)));
-      running[pid] = {next, std::chrono::steady_clock::now()};
+      running[spawn_run(program, study, r, envp)] = {next, std::chrono::steady_clock::now()};
       ++next;
     }
     int status = 0;
@@ -243,17 +257,15 @@ int run_study(const Study& study, const std::string& program) {
     r.peak_kb = usage.ru_maxrss;
     read_results(r, study.errors);
     ++done;
-    fmt::print("  run {:3d}/{} {:<48} {:8.1f} s  {}\n", it->second.first + 1, runs.size(),
-               fmt::format("{}", fmt::join(r.overrides.begin() + static_cast<std::ptrdiff_t>(study.fixed.size()),
-                                           r.overrides.end(), " ")),
-               r.wall,
-               r.status == 0   ? "ok"
-               : r.status == 4 ? "finished, a validation entry failed"
-               : r.status < 0  ? "killed by a signal"
-                               : fmt::format("stopped (exit status {}; {})", r.status, r.log));
+    print_finished(r, it->second.first, runs.size(), study);
     running.erase(it);
   }
+  return runs;
+}
 
+// The study's table, as CSV and as markdown (printed too).
+void write_tables(const Study& study, const std::vector<RunRecord>& runs, int parallel) {
+  namespace fs = std::filesystem;
   // the table: CSV and markdown
   const fs::path dir(study.output);
   std::ofstream csv(dir / "study.csv");
@@ -302,7 +314,12 @@ int run_study(const Study& study, const std::string& program) {
                                      "otherwise; ✗: the entry failed its tolerance.\n\n"
                                   << md.str();
   fmt::print("\n{}", md.str());
-  // a plot per entry: the RMS error against the wall time, the Pareto front marked
+}
+
+// A plot per entry: the RMS error against the wall time, the Pareto front marked.
+void write_plots(const Study& study, const std::vector<RunRecord>& runs) {
+  namespace fs = std::filesystem;
+  const fs::path dir(study.output);
   for (std::size_t e = 0; e < study.errors.size(); ++e) {
     std::vector<PlotPoint> points;
     for (std::size_t k = 0; k < runs.size(); ++k) points.push_back({runs[k].wall, runs[k].rms[e], std::to_string(k + 1)});
@@ -311,6 +328,21 @@ int run_study(const Study& study, const std::string& program) {
                      fmt::format("{}: {} against run time", study.name, study.errors[e]), "wall time of the run (s)",
                      "RMS error", points);
   }
+}
+
+}  // namespace
+
+int run_study(const Study& study, const std::string& program) {
+  namespace fs = std::filesystem;
+  fs::create_directories(study.output);
+  const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
+  const int parallel = study.parallel > 0 ? study.parallel : static_cast<int>(std::max(1L, cores / study.threads));
+  fmt::print("study {}: {} runs of {} ({} at once, {} thread{} each) -> {}/\n", study.name, study.combinations().size(),
+             study.scene, parallel, study.threads, study.threads > 1 ? "s" : "", study.output);
+  const std::vector<RunRecord> runs = run_all(study, program, parallel);
+  write_tables(study, runs, parallel);
+  write_plots(study, runs);
+  const fs::path dir(study.output);
   fmt::print("\nwrote {}, {}{}\n", (dir / "study.csv").string(), (dir / "study.md").string(),
              study.errors.empty() ? "" : fmt::format(" and {} plot{}", study.errors.size(), study.errors.size() > 1 ? "s" : ""));
   const bool all_ok = std::all_of(runs.begin(), runs.end(), [](const RunRecord& r) { return r.status == 0; });
