@@ -44,7 +44,7 @@ RigidBodyInput rigid_body_input(const BodySpec& b) {
 // body and one carrying a structure keep the strongly coupled shell, as `bullet-shell` asks for any body.
 bool solved_in_projection(const Scene& s, const BodySpec& b) {
   if (b.coupling == "koshizuka-oka") return true;
-  return b.coupling == "bullet" && s.fluid.model == "isph" && b.shape != "container" && b.joint.kind == "none" &&
+  return b.coupling == "bullet" && s.fluid.model == FluidModel::isph && b.shape != "container" && b.joint.kind == "none" &&
          b.structure.mass == 0;
 }
 

@@ -216,7 +216,7 @@ int run(const Scene& scene, const std::string& out_path, const RunCommand& comma
     check_output_room(sim, out_path);
   }
   print_plan(sim);
-  RunAttributes attr{FLOTSAM_VERSION, to_yaml(scene), scene.fluid.model, Dim, scene.fluid.density,
+  RunAttributes attr{FLOTSAM_VERSION, to_yaml(scene), name(scene.fluid.model), Dim, scene.fluid.density,
                      scene.fluid.spacing, sim.smoothing_length(), scene.gravity};
   Output out(out_path, attr, scene.output.fields, resuming);
   sim.declare_output(out);

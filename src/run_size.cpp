@@ -18,7 +18,7 @@ namespace {
 // Peak resident bytes per particle: the slopes of peak RSS between two sizes of the dam breaks, rounded up
 // (docs/reliability.md); the pressure system and its preconditioner make most of ISPH's.
 double bytes_per_particle(const Scene& s) {
-  if (s.fluid.model == "wcsph") return s.dimension == 2 ? 700.0 : 1000.0;
+  if (s.fluid.model == FluidModel::wcsph) return s.dimension == 2 ? 700.0 : 1000.0;
   return 3300.0;
 }
 constexpr double program_bytes = 40e6;  // the program and its libraries, no particles

@@ -93,6 +93,17 @@ std::vector<std::vector<double>> read_motion_table(const std::string& path, std:
 }
 
 // tank.motion: what moves the tank, checked against the run's time span.
+// A key choosing one of a scene enum's values, by its name in scene files; `fallback` when not given.
+template <class E>
+E choose(Map& m, const std::string& key, E fallback) {
+  std::vector<std::string> options;
+  for (const auto& n : names(fallback)) options.push_back(n.name);
+  const std::string picked = choice(m, key, options, name(fallback));
+  for (const auto& n : names(fallback))
+    if (picked == n.name) return n.value;
+  return fallback;
+}
+
 void read_tank_motion(const Context& c, Map& tank, Scene& s) {
   auto& mo = s.tank.motion;
   if (!tank.has("motion")) {
@@ -627,25 +638,25 @@ const std::vector<std::string> couplings = {"bullet", "bullet-explicit", "bullet
 void read_fluid(const Context& c, Map& top, Scene& s) {
   if (!top.has("fluid")) top.missing("fluid", "a mapping with model, spacing, ...");
   Map fluid(c, top["fluid"], "fluid");
-  s.fluid.model = choice(fluid, "model", {"isph", "wcsph"}, "isph");
+  s.fluid.model = choose(fluid, "model", s.fluid.model);
   s.fluid.density = number(fluid, "density", "the water density (kg/m^3)", positive, 1000.0);
   s.fluid.viscosity = number(fluid, "viscosity", "the kinematic viscosity (m^2/s)", non_negative, 1e-6);
   s.fluid.spacing = number(fluid, "spacing", "the particle spacing (m)", positive);
   s.where["fluid.spacing"] = location(c, fluid.node()["spacing"], "fluid.spacing");
   s.fluid.smoothing_ratio = number(fluid, "smoothing_ratio", "h / spacing", {1.0, 2.0}, 1.3);
-  s.fluid.kernel = choice(fluid, "kernel", {"cubic_spline", "wendland_c2"}, "cubic_spline");
+  s.fluid.kernel = choose(fluid, "kernel", s.fluid.kernel);
   s.fluid.free_surface_threshold =
       number(fluid, "free_surface_threshold", "the free-surface density ratio beta", {0.5, 1.0, false, true}, 0.95);
   s.fluid.neighbour_skin = number(fluid, "neighbour_skin", "the Verlet skin in units of h", {0.0, 2.0}, 0.1);
   s.fluid.shifting = boolean(fluid, "shifting", true);
-  s.fluid.turbulence = choice(fluid, "turbulence", {"none", "smagorinsky"}, "none");
+  s.fluid.turbulence = choose(fluid, "turbulence", s.fluid.turbulence);
   s.fluid.smagorinsky_constant =
       number(fluid, "smagorinsky_constant", "Smagorinsky's constant C_s", {0.0, 0.5, true, false}, 0.12);
   if (fluid.has("pressure_poisson")) {
     Map ppe(c, fluid["pressure_poisson"], "fluid.pressure_poisson");
     auto& p = s.fluid.pressure_poisson;
-    p.solver = choice(ppe, "solver", {"cg", "cholmod"}, "cg");
-    p.preconditioner = choice(ppe, "preconditioner", {"two_level", "two_level_additive", "jacobi"}, "two_level");
+    p.solver = choose(ppe, "solver", p.solver);
+    p.preconditioner = choose(ppe, "preconditioner", p.preconditioner);
     p.relaxation = number(ppe, "relaxation", "the relaxation coefficient alpha", {0.0, 1.0}, p.relaxation);
     p.tolerance = number(ppe, "tolerance", "the relative residual", {0.0, 1e-2, true, false}, p.tolerance);
     p.max_iterations = integer(ppe, "max_iterations", "the iteration limit", 1, 1000000, p.max_iterations);
@@ -653,14 +664,13 @@ void read_fluid(const Context& c, Map& top, Scene& s) {
   } else {
     fluid["pressure_poisson"];
   }
-  if (s.fluid.pressure_poisson.solver.empty()) s.fluid.pressure_poisson.solver = "cg";
   if (fluid.has("wcsph")) {
     Map w(c, fluid["wcsph"], "fluid.wcsph");
     auto& p = s.fluid.wcsph;
     p.sound_speed = number(w, "sound_speed", "the reference speed of sound c0 (m/s)", positive, 0.0);
     p.artificial_viscosity =
         number(w, "artificial_viscosity", "Monaghan's artificial viscosity alpha", {0.0, 1.0}, p.artificial_viscosity);
-    p.density_diffusion = choice(w, "density_diffusion", {"none", "molteni_colagrossi", "antuono"}, p.density_diffusion);
+    p.density_diffusion = choose(w, "density_diffusion", p.density_diffusion);
     p.diffusion_coefficient = number(w, "diffusion_coefficient", "the density diffusion delta", {0.0, 1.0}, 0.1);
     p.cfl = number(w, "cfl", "the factor on the acoustic time step (above 1: beyond eq. (16)'s limit)", {0.0, 2.0, true, false}, 0.4);
     w.finish();
@@ -846,7 +856,7 @@ BodySpec read_body(const Context& c, const Map& top, Map& m, const std::string& 
     fail(c, m.node()[b.structure.mass > 0 ? "structure" : "held_until"], p + (b.structure.mass > 0 ? ".structure" : ".held_until"),
          "a koshizuka-oka body is its particles, of one density, and moves with the water: a structure or a stop "
          "needs coupling bullet or bullet-explicit");
-  if (b.coupling == "koshizuka-oka" && s.fluid.model != "isph")
+  if (b.coupling == "koshizuka-oka" && s.fluid.model != FluidModel::isph)
     fail(c, coupling_node, coupling_key,
          "the koshizuka-oka coupling solves the body's particles in the pressure projection: it needs "
          "fluid.model: isph (under wcsph use bullet or bullet-explicit)");
@@ -972,7 +982,7 @@ void default_sound_speed(const Context& c, Map& top, Scene& s) {
     }
     // without gravity or a moving body there is no default; only a WCSPH run needs one (ISPH keeps 0, unused)
     if (fastest > 0) s.fluid.wcsph.sound_speed = 10 * fastest;
-    else if (s.fluid.model == "wcsph")
+    else if (s.fluid.model == FluidModel::wcsph)
       fail(c, top.node(), "fluid.wcsph.sound_speed", "no gravity to set a default from: give the sound speed (m/s)");
   }
 }
@@ -1239,20 +1249,20 @@ void emit_orientation(YAML::Emitter& e, const Scene& s, const BodySpec& b) {
 // The fluid model and its numerics.
 void emit_fluid(YAML::Emitter& e, const Scene& s) {
   e << YAML::Key << "fluid" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "model" << YAML::Value << s.fluid.model;
+  e << YAML::Key << "model" << YAML::Value << name(s.fluid.model);
   e << YAML::Key << "density" << YAML::Value << s.fluid.density;
   e << YAML::Key << "viscosity" << YAML::Value << s.fluid.viscosity;
   e << YAML::Key << "spacing" << YAML::Value << s.fluid.spacing;
   e << YAML::Key << "smoothing_ratio" << YAML::Value << s.fluid.smoothing_ratio;
-  e << YAML::Key << "kernel" << YAML::Value << s.fluid.kernel;
+  e << YAML::Key << "kernel" << YAML::Value << name(s.fluid.kernel);
   e << YAML::Key << "free_surface_threshold" << YAML::Value << s.fluid.free_surface_threshold;
   e << YAML::Key << "neighbour_skin" << YAML::Value << s.fluid.neighbour_skin;
   e << YAML::Key << "shifting" << YAML::Value << s.fluid.shifting;
-  e << YAML::Key << "turbulence" << YAML::Value << s.fluid.turbulence;
+  e << YAML::Key << "turbulence" << YAML::Value << name(s.fluid.turbulence);
   e << YAML::Key << "smagorinsky_constant" << YAML::Value << s.fluid.smagorinsky_constant;
   e << YAML::Key << "pressure_poisson" << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "solver" << YAML::Value << s.fluid.pressure_poisson.solver;
-  e << YAML::Key << "preconditioner" << YAML::Value << s.fluid.pressure_poisson.preconditioner;
+  e << YAML::Key << "solver" << YAML::Value << name(s.fluid.pressure_poisson.solver);
+  e << YAML::Key << "preconditioner" << YAML::Value << name(s.fluid.pressure_poisson.preconditioner);
   e << YAML::Key << "relaxation" << YAML::Value << s.fluid.pressure_poisson.relaxation;
   e << YAML::Key << "tolerance" << YAML::Value << s.fluid.pressure_poisson.tolerance;
   e << YAML::Key << "max_iterations" << YAML::Value << s.fluid.pressure_poisson.max_iterations;
@@ -1261,7 +1271,7 @@ void emit_fluid(YAML::Emitter& e, const Scene& s) {
   if (s.fluid.wcsph.sound_speed > 0)  // 0: an ISPH scene without gravity, which has no default
     e << YAML::Key << "sound_speed" << YAML::Value << s.fluid.wcsph.sound_speed;
   e << YAML::Key << "artificial_viscosity" << YAML::Value << s.fluid.wcsph.artificial_viscosity;
-  e << YAML::Key << "density_diffusion" << YAML::Value << s.fluid.wcsph.density_diffusion;
+  e << YAML::Key << "density_diffusion" << YAML::Value << name(s.fluid.wcsph.density_diffusion);
   e << YAML::Key << "diffusion_coefficient" << YAML::Value << s.fluid.wcsph.diffusion_coefficient;
   e << YAML::Key << "cfl" << YAML::Value << s.fluid.wcsph.cfl;
   e << YAML::EndMap << YAML::EndMap;

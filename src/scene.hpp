@@ -111,6 +111,48 @@ struct ValidationSpec {
   double tolerance = 0;
 };
 
+// A value a scene key chooses among, with its name in scene files. The loader reads the name and
+// to_yaml writes it by these tables, so that the engine sees the value, never the name.
+template <class E>
+struct Named {
+  E value;
+  const char* name;
+};
+
+enum class FluidModel { isph, wcsph };
+enum class KernelFunction { cubic_spline, wendland_c2 };
+enum class Turbulence { none, smagorinsky };  // smagorinsky: Smagorinsky's eddy viscosity (isph)
+enum class PoissonSolver { cg, cholmod };
+enum class Preconditioner { two_level, two_level_additive, jacobi };  // cg's
+enum class DensityDiffusionTerm { none, molteni_colagrossi, antuono };  // wcsph's
+
+inline constexpr std::array<Named<FluidModel>, 2> names(FluidModel) { return {{{FluidModel::isph, "isph"}, {FluidModel::wcsph, "wcsph"}}}; }
+inline constexpr std::array<Named<KernelFunction>, 2> names(KernelFunction) {
+  return {{{KernelFunction::cubic_spline, "cubic_spline"}, {KernelFunction::wendland_c2, "wendland_c2"}}};
+}
+inline constexpr std::array<Named<Turbulence>, 2> names(Turbulence) {
+  return {{{Turbulence::none, "none"}, {Turbulence::smagorinsky, "smagorinsky"}}};
+}
+inline constexpr std::array<Named<PoissonSolver>, 2> names(PoissonSolver) {
+  return {{{PoissonSolver::cg, "cg"}, {PoissonSolver::cholmod, "cholmod"}}};
+}
+inline constexpr std::array<Named<Preconditioner>, 3> names(Preconditioner) {
+  return {{{Preconditioner::two_level, "two_level"}, {Preconditioner::two_level_additive, "two_level_additive"},
+           {Preconditioner::jacobi, "jacobi"}}};
+}
+inline constexpr std::array<Named<DensityDiffusionTerm>, 3> names(DensityDiffusionTerm) {
+  return {{{DensityDiffusionTerm::none, "none"}, {DensityDiffusionTerm::molteni_colagrossi, "molteni_colagrossi"},
+           {DensityDiffusionTerm::antuono, "antuono"}}};
+}
+
+// The scene file's name of a chosen value.
+template <class E>
+std::string name(E value) {
+  for (const auto& n : names(value))
+    if (n.value == value) return n.name;
+  throw std::logic_error("a scene value without a name");
+}
+
 struct Scene {
   std::string file;  // where it was read from
   // "file:line:column" (or "--set key") of the keys that checks after loading point at: fluid.spacing,
@@ -125,30 +167,30 @@ struct Scene {
   int dimension = 2;
 
   struct PressurePoisson {
-    std::string solver;  // cg | cholmod (default: cg)
-    std::string preconditioner = "two_level";  // cg's: two_level | jacobi
+    PoissonSolver solver = PoissonSolver::cg;
+    Preconditioner preconditioner = Preconditioner::two_level;
     double relaxation = 0.1;  // alpha of seed 000 eq. (1); docs/validation.md, hydrostatic pre-study
     double tolerance = 1e-6;
     int max_iterations = 2000;
   };
   struct Fluid {
-    std::string model = "isph";
+    FluidModel model = FluidModel::isph;
     double density = 1000;    // kg/m^3
     double viscosity = 1e-6;  // kinematic, m^2/s
     double spacing = 0;       // m
     double smoothing_ratio = 1.3;  // h / spacing
-    std::string kernel = "cubic_spline";
+    KernelFunction kernel = KernelFunction::cubic_spline;
     double free_surface_threshold = 0.95;  // beta
     double neighbour_skin = 0.1;           // Verlet skin, in units of h (docs/performance.md)
     bool shifting = true;                  // Fickian particle shifting
-    std::string turbulence = "none";       // none | smagorinsky (isph): the eddy viscosity
+    Turbulence turbulence = Turbulence::none;
     double smagorinsky_constant = 0.12;    // C_s
     PressurePoisson pressure_poisson;
     struct Wcsph {
       double sound_speed = 0;           // c0, m/s; resolved to 10 sqrt(2 |g| H) when not given
       double artificial_viscosity = 0;  // Monaghan's alpha; 0: off
-      // none | molteni_colagrossi | antuono; without any, a dam break gained energy (docs/stability.md)
-      std::string density_diffusion = "antuono";
+      // without any, a dam break gained energy (docs/stability.md)
+      DensityDiffusionTerm density_diffusion = DensityDiffusionTerm::antuono;
       double diffusion_coefficient = 0.1;      // delta
       double cfl = 0.4;                        // factor on seed 001 eq. (16), the acoustic limit
     } wcsph;

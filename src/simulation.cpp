@@ -46,11 +46,11 @@ TankMotion<Dim> make_tank_motion(const Scene::TankMotion& mo) {
 
 // What sets the step, for the advice of a run that stopped: the model's own CFL factor.
 std::string step_keys(const Scene& s) {
-  return s.fluid.model == "wcsph" ? "a smaller fluid.wcsph.cfl or time.max_dt" : "a smaller time.cfl or time.max_dt";
+  return s.fluid.model == FluidModel::wcsph ? "a smaller fluid.wcsph.cfl or time.max_dt" : "a smaller time.cfl or time.max_dt";
 }
 
-KernelType kernel_type(const std::string& name) {
-  return name == "wendland_c2" ? KernelType::wendland_c2 : KernelType::cubic_spline;
+KernelType kernel_type(KernelFunction k) {
+  return k == KernelFunction::wendland_c2 ? KernelType::wendland_c2 : KernelType::cubic_spline;
 }
 }  // namespace
 
@@ -72,7 +72,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
   if (tank_motion_.moves()) place_moving_walls();
   set_particle_mass();
   set_domain(tank);
-  if (scene.fluid.model == "wcsph") build_wcsph();
+  if (scene.fluid.model == FluidModel::wcsph) build_wcsph();
   else build_isph();
   start_energy_watch(tank);
   index_probes();
@@ -198,10 +198,10 @@ void Simulation<Dim>::build_wcsph() {
   par.nu = scene.fluid.viscosity;
   par.gravity = to_vec<Dim>(scene.gravity);
   par.artificial_viscosity = scene.fluid.wcsph.artificial_viscosity;
-  const auto& dd = scene.fluid.wcsph.density_diffusion;
-  par.diffusion = dd == "antuono"              ? DensityDiffusion::antuono
-                  : dd == "molteni_colagrossi" ? DensityDiffusion::molteni_colagrossi
-                                               : DensityDiffusion::none;
+  const auto dd = scene.fluid.wcsph.density_diffusion;
+  par.diffusion = dd == DensityDiffusionTerm::antuono              ? DensityDiffusion::antuono
+                  : dd == DensityDiffusionTerm::molteni_colagrossi ? DensityDiffusion::molteni_colagrossi
+                                                                   : DensityDiffusion::none;
   par.delta = scene.fluid.wcsph.diffusion_coefficient;
   par.cfl = scene.fluid.wcsph.cfl;
   par.max_dt = scene.time.max_dt;
@@ -221,15 +221,15 @@ void Simulation<Dim>::build_isph() {
   par.gravity = to_vec<Dim>(scene.gravity);
   par.alpha = scene.fluid.pressure_poisson.relaxation;
   par.beta = scene.fluid.free_surface_threshold;
-  par.solver = scene.fluid.pressure_poisson.solver == "cholmod" ? PressureSolverType::cholmod : PressureSolverType::cg;
-  par.two_level = scene.fluid.pressure_poisson.preconditioner != "jacobi";
-  par.additive = scene.fluid.pressure_poisson.preconditioner == "two_level_additive";
+  par.solver = scene.fluid.pressure_poisson.solver == PoissonSolver::cholmod ? PressureSolverType::cholmod : PressureSolverType::cg;
+  par.two_level = scene.fluid.pressure_poisson.preconditioner != Preconditioner::jacobi;
+  par.additive = scene.fluid.pressure_poisson.preconditioner == Preconditioner::two_level_additive;
   par.tolerance = scene.fluid.pressure_poisson.tolerance;
   par.max_iterations = scene.fluid.pressure_poisson.max_iterations;
   par.time_step.cfl = scene.time.cfl;
   par.time_step.max_dt = scene.time.max_dt;
   par.shifting = scene.fluid.shifting;
-  par.smagorinsky = scene.fluid.turbulence == "smagorinsky" ? scene.fluid.smagorinsky_constant : 0.0;
+  par.smagorinsky = scene.fluid.turbulence == Turbulence::smagorinsky ? scene.fluid.smagorinsky_constant : 0.0;
   par.body_reactions = bodies_ && bodies_->has_bullet();
   for (const auto& b : scene.bodies) par.walled_bodies.push_back(b.shape == "container");
   par.walled_bodies.resize(scene.bodies.size() + scene.obstacles.size(), 1);  // obstacles are walls
@@ -326,11 +326,11 @@ void Simulation<Dim>::assemble_isph_stages() {
   add_tank_stage("tank_motion", 0.0, 1.0);
   add("predictor", f.parameters().smagorinsky > 0 ? "u* = u + dt (div((nu + nu_t) grad u) + g)" : "u* = u + dt (nu lap u + g)",
       [this, &f] { f.predictor(dt_); });
-  const std::string solve_what = scene_.fluid.pressure_poisson.solver == "cholmod"
+  const std::string solve_what = scene_.fluid.pressure_poisson.solver == PoissonSolver::cholmod
                                      ? "sparse Cholesky (CHOLMOD)"
-                                     : scene_.fluid.pressure_poisson.preconditioner == "two_level"
+                                     : scene_.fluid.pressure_poisson.preconditioner == Preconditioner::two_level
                                            ? "CG with the two-level preconditioner (Jacobi, aggregates by CHOLMOD), warm-started"
-                                     : scene_.fluid.pressure_poisson.preconditioner == "two_level_additive"
+                                     : scene_.fluid.pressure_poisson.preconditioner == Preconditioner::two_level_additive
                                            ? "CG with the additive two-level preconditioner (Jacobi + aggregates by CHOLMOD), warm-started"
                                            : "Jacobi-preconditioned CG, warm-started";
   if (bodies_ && bodies_->any_strong()) {
@@ -428,7 +428,7 @@ void Simulation<Dim>::assemble_wcsph_stages() {
   });
   const std::string extras =
       std::string(scene_.fluid.wcsph.artificial_viscosity > 0 ? " + artificial viscosity" : "") +
-      (scene_.fluid.wcsph.density_diffusion != "none" ? " + " + scene_.fluid.wcsph.density_diffusion + " density diffusion" : "");
+      (scene_.fluid.wcsph.density_diffusion != DensityDiffusionTerm::none ? " + " + name(scene_.fluid.wcsph.density_diffusion) + " density diffusion" : "");
   add_tank_stage("tank_motion", 0.0, 0.0);
   add_stage("half_step", "wall pressure (Adami); continuity, Tait EOS, momentum with Cleary viscosity" + extras +
                              "; x, u, rho to n+1/2",
@@ -707,7 +707,7 @@ void Simulation<Dim>::check_health() {
   }
   // The step was planned for time.cfl h of motion at its fastest: water that moved more than h in it,
   // and more than twice the plan, accelerated several-fold within one step, which a stable flow does not.
-  const double planned = scene_.fluid.model == "wcsph" ? 0.5 * scene_.fluid.wcsph.cfl : scene_.time.cfl;
+  const double planned = scene_.fluid.model == FluidModel::wcsph ? 0.5 * scene_.fluid.wcsph.cfl : scene_.time.cfl;
   if (bad == n && std::sqrt(fastest2) * dt_ > std::max(1.0, 2 * planned) * kernel_.h()) {
     std::ptrdiff_t fastest = 0;
     for (std::ptrdiff_t i = 0; i < n; ++i)
@@ -717,7 +717,7 @@ void Simulation<Dim>::check_health() {
         "x = [{:.4g}] m), a CFL breach: the step was planned for {} h; try {}",
         steps_, time_, particles_.id[fastest], std::sqrt(fastest2) * dt_ / kernel_.h(), std::sqrt(fastest2), dt_,
         fmt::join(particles_.position[fastest].data(), particles_.position[fastest].data() + Dim, ", "),
-        scene_.fluid.model == "wcsph" ? "at most" : fmt::format("{}", scene_.time.cfl), step_keys(scene_)));
+        scene_.fluid.model == FluidModel::wcsph ? "at most" : fmt::format("{}", scene_.time.cfl), step_keys(scene_)));
   }
   if (spills > 0 && bad == n) {
     if (spilled_ == 0) first_spill_ = time_;
@@ -778,7 +778,7 @@ void Simulation<Dim>::watch_energy() {
       if (const double e = bodies_->energy(b) - body_energy_start_[b]; e > most) most = e, worst = b;
     const auto& body = bodies_->bodies()[worst];
     culprit += fmt::format(", body '{}' the most of the bodies, {:.4g} J", body.input.name, most);
-    if (scene_.fluid.model == "isph")
+    if (scene_.fluid.model == FluidModel::isph)
       advice = body.passive     ? "coupling: bullet for it, "
                : body.projected ? "coupling: bullet-shell for it, "
                : body.strong    ? "coupling: koshizuka-oka or a finer fluid.spacing for it, "
@@ -896,7 +896,7 @@ void Simulation<Dim>::write_stop_frame(Output& output) {
 
 template <int Dim>
 void Simulation<Dim>::save(StateArchive& a) const {
-  a.put_text("simulation/model", scene_.fluid.model);
+  a.put_text("simulation/model", name(scene_.fluid.model));
   a.put_integer("simulation/dimension", Dim);
   a.put("simulation/clock", std::vector<double>{time_, dt_, next_frame_, wall_});
   a.put_integers("simulation/counters",
@@ -920,10 +920,10 @@ void Simulation<Dim>::save(StateArchive& a) const {
 
 template <int Dim>
 void Simulation<Dim>::restore(const StateArchive& a) {
-  if (a.text("simulation/model") != scene_.fluid.model || a.integer("simulation/dimension") != Dim)
+  if (a.text("simulation/model") != name(scene_.fluid.model) || a.integer("simulation/dimension") != Dim)
     throw std::runtime_error(fmt::format("checkpoint: it holds a {}D {} run, the scene is a {}D {} one",
                                          a.integer("simulation/dimension"), a.text("simulation/model"), Dim,
-                                         scene_.fluid.model));
+                                         name(scene_.fluid.model)));
   const auto& clock = a.reals("simulation/clock");
   time_ = clock.at(0), dt_ = clock.at(1), next_frame_ = clock.at(2), wall_ = clock.at(3);
   std::vector<std::size_t> n;

@@ -39,7 +39,7 @@ std::string replace(std::string s, const std::string& from, const std::string& t
 TEST_CASE("a valid scene loads with its defaults", "[scene]") {
   const Scene s = load_scene_text(good, "scene.yaml");
   CHECK(s.fluid.spacing == 0.01);
-  CHECK(s.fluid.pressure_poisson.solver == "cg");
+  CHECK(s.fluid.pressure_poisson.solver == PoissonSolver::cg);
   CHECK(s.tank.walls == std::vector<std::string>{"left", "right", "bottom"});
   CHECK(s.gravity == std::vector<double>{0, -9.81});
   // the resolved scene reads back to the same scene
@@ -125,7 +125,7 @@ TEST_CASE("a WCSPH scene resolves its sound speed and time-step factor", "[scene
   CHECK(s.fluid.wcsph.sound_speed == Approx(10 * std::sqrt(2 * 9.81 * 0.2)));
   CHECK(s.fluid.wcsph.cfl == 0.4);
   CHECK(s.time.cfl == 0.2);  // the incompressible model's, untouched
-  CHECK(s.fluid.wcsph.density_diffusion == "antuono");  // without it a dam break gained energy
+  CHECK(s.fluid.wcsph.density_diffusion == DensityDiffusionTerm::antuono);  // without it a dam break gained energy
   CHECK(s.fluid.wcsph.artificial_viscosity == 0);
   const Scene again = load_scene_text(to_yaml(s), "resolved.yaml");
   CHECK(to_yaml(again) == to_yaml(s));
@@ -135,7 +135,7 @@ TEST_CASE("command-line overrides (--set) change values and their errors say so"
   using Catch::Matchers::Contains;
   const Scene s = load_scene_text(good, "scene.yaml", {"fluid.spacing=0.005", "fluid.pressure_poisson.solver=cholmod"});
   CHECK(s.fluid.spacing == 0.005);
-  CHECK(s.fluid.pressure_poisson.solver == "cholmod");
+  CHECK(s.fluid.pressure_poisson.solver == PoissonSolver::cholmod);
   CHECK(load_scene_text(good, "scene.yaml", {"water.0.box.max=[0.1, 0.1]"}).water[0].max[0] == 0.1);
   CHECK_THAT(error_of(good, {"fluid.spacing=-1"}), Contains("--set fluid.spacing: fluid.spacing: expected"));
   CHECK_THAT(error_of(good, {"fluid.spacng=0.1"}), Contains("--set fluid.spacng") && Contains("unknown key"));
