@@ -21,13 +21,13 @@ RigidBodyInput rigid_body_input(const BodySpec& b) {
   for (int d = 0; d < Dim; ++d) in.position[d] = b.position[d], in.velocity[d] = b.velocity[d];
   in.angular_velocity = Vec3(b.angular_velocity[0], b.angular_velocity[1], b.angular_velocity[2]);
   in.orientation = Quaternion(b.orientation[0], b.orientation[1], b.orientation[2], b.orientation[3]);
-  if (b.joint.kind == "hinge") {
+  if (b.joint.kind == JointKind::hinge) {
     in.hinge = true;
     for (int d = 0; d < Dim; ++d) in.hinge_pivot[d] = b.joint.pivot[d];
     in.hinge_axis = Vec3(b.joint.axis[0], b.joint.axis[1], b.joint.axis[2]);
     in.hinge_stiffness = b.joint.stiffness, in.hinge_damping = b.joint.damping;
   }
-  in.fixed = b.joint.kind == "fixed";
+  in.fixed = b.joint.kind == JointKind::fixed;
   if (b.structure.mass > 0) {
     in.structure_mass = b.structure.mass;
     for (int d = 0; d < Dim; ++d) in.structure_centre[d] = b.structure.centre[d];
@@ -44,7 +44,7 @@ RigidBodyInput rigid_body_input(const BodySpec& b) {
 // body and one carrying a structure keep the strongly coupled shell, as `bullet-shell` asks for any body.
 bool solved_in_projection(const Scene& s, const BodySpec& b) {
   if (b.coupling == "koshizuka-oka") return true;
-  return b.coupling == "bullet" && s.fluid.model == FluidModel::isph && b.shape != "container" && b.joint.kind == "none" &&
+  return b.coupling == "bullet" && s.fluid.model == FluidModel::isph && b.shape != "container" && b.joint.kind == JointKind::none &&
          b.structure.mass == 0;
 }
 

@@ -104,6 +104,17 @@ E choose(Map& m, const std::string& key, E fallback) {
   return fallback;
 }
 
+// A required key choosing one of `allowed`, by their names in scene files.
+template <class E>
+E choose(Map& m, const std::string& key, std::initializer_list<E> allowed) {
+  std::vector<std::string> options;
+  for (E e : allowed) options.push_back(name(e));
+  const std::string picked = choice(m, key, options, "");
+  for (E e : allowed)
+    if (picked == name(e)) return e;
+  return *allowed.begin();
+}
+
 void read_tank_motion(const Context& c, Map& tank, Scene& s) {
   auto& mo = s.tank.motion;
   if (!tank.has("motion")) {
@@ -112,28 +123,28 @@ void read_tank_motion(const Context& c, Map& tank, Scene& s) {
   }
   const int dim = s.dimension;
   Map m(c, tank["motion"], "tank.motion");
-  mo.kind = choice(m, "kind", {"harmonic_translation", "harmonic_rotation", "table"}, "");
+  mo.kind = choose(m, "kind", {TankMotionKind::harmonic_translation, TankMotionKind::harmonic_rotation, TankMotionKind::table});
   auto rotation_keys = [&] {
     mo.pivot = vector(m, "pivot", dim, "the point the tank turns about (m)");
     mo.axis = rotation_axis(m, dim, "the axis the tank turns about", "tank");
   };
-  if (mo.kind == "harmonic_translation") {
+  if (mo.kind == TankMotionKind::harmonic_translation) {
     mo.direction = unit_vector(m, "direction", dim, "the direction of the motion");
     mo.amplitude = number(m, "amplitude", "the amplitude (m)", positive);
     mo.angular_frequency = number(m, "angular_frequency", "the angular frequency (rad/s)", positive);
-  } else if (mo.kind == "harmonic_rotation") {
+  } else if (mo.kind == TankMotionKind::harmonic_rotation) {
     rotation_keys();
     mo.amplitude = number(m, "amplitude", "the amplitude of the angle (rad)", positive);
     mo.angular_frequency = number(m, "angular_frequency", "the angular frequency (rad/s)", positive);
   } else {
-    mo.quantity = choice(m, "quantity", {"translation", "rotation"}, "");
-    if (mo.quantity == "rotation") rotation_keys();
+    mo.quantity = choose(m, "quantity", {TableQuantity::translation, TableQuantity::rotation});
+    if (mo.quantity == TableQuantity::rotation) rotation_keys();
     if (!m.has("file")) m.missing("file", "the CSV table, relative to the scene file");
     mo.file = text(m, "file", "");
     std::filesystem::path where(mo.file);
     if (where.is_relative()) where = std::filesystem::path(c.file).parent_path() / where;
     mo.file_path = where.lexically_normal().string();
-    const bool rot = mo.quantity == "rotation";
+    const bool rot = mo.quantity == TableQuantity::rotation;
     const std::string names = rot ? "time (s), angle (rad)" : dim == 2 ? "time (s), x, y (m)" : "time (s), x, y, z (m)";
     try {
       mo.rows = read_motion_table(mo.file_path, rot ? 2 : 1 + dim, names);
@@ -367,9 +378,9 @@ void read_draft_levels(const Context& c, Map& q, const Scene& s, ValidationSpec&
     const std::string name = levels[k].Scalar();
     const auto probe = std::find_if(s.probes.begin(), s.probes.end(), [&](const Probe& pr) { return pr.name == name; });
     if (probe == s.probes.end()) fail(c, levels[k], lp, fmt::format("no probe is named '{}'", name));
-    if (probe->kind != "water_level")
+    if (probe->kind != ProbeKind::water_level)
       fail(c, levels[k], lp, fmt::format("the probe '{}' is a {} probe; a draft reads water_level probes", name,
-                                         probe->kind));
+                                         flotsam::name(probe->kind)));
     v.levels.push_back(name);
   }
 }
@@ -398,7 +409,7 @@ void read_validation_quantity(const Context& c, Map& m, const std::string& p, co
       v.component = choice(q, "component", options, "magnitude");
     } else if (q.has("component")) {
       fail(c, q.node()["component"], q.path("component"),
-           fmt::format("the {} probe '{}' reads one value: component is for force and contact probes", probe.kind,
+           fmt::format("the {} probe '{}' reads one value: component is for force and contact probes", name(probe.kind),
                        probe.name));
     }
   } else {
@@ -406,13 +417,13 @@ void read_validation_quantity(const Context& c, Map& m, const std::string& p, co
     if (std::none_of(s.bodies.begin(), s.bodies.end(), [&](const BodySpec& b) { return b.name == v.body; }))
       fail(c, q.node()[v.quantity], q.path(v.quantity), fmt::format("no body is named '{}'", v.body));
     if (v.quantity == "body") {
-      v.value = choice(q, "value", {"position", "velocity", "speed", "angle"}, "");
-      if (v.value == "position" || v.value == "velocity") {
+      v.value = choose(q, "value", {BodyValue::position, BodyValue::velocity, BodyValue::speed, BodyValue::angle});
+      if (v.value == BodyValue::position || v.value == BodyValue::velocity) {
         v.axis = axis_index(axes, choice(q, "component", axes, ""));
       } else if (q.has("component")) {
-        fail(c, q.node()["component"], q.path("component"), "a body's " + v.value + " has no component");
+        fail(c, q.node()["component"], q.path("component"), "a body's " + name(v.value) + " has no component");
       }
-      if (v.value == "angle") v.angle_axis = rotation_axis(q, dim, "the axis the angle is measured about", "body");
+      if (v.value == BodyValue::angle) v.angle_axis = rotation_axis(q, dim, "the axis the angle is measured about", "body");
     } else {  // draft: the waterline from water-level probes, less the body's lowest point
       read_draft_levels(c, q, s, v);
     }
@@ -478,7 +489,7 @@ void read_validation_window(const Context& c, Map& m, const std::string& p, cons
            fmt::format("no row of {} lies in the window [{}, {}] s (the table spans {:.6g} to {:.6g} s, scaled)",
                        v.file, v.from, v.to, (*lo)[0], (*hi)[0]));
   }
-  v.measure = choice(m, "error", {"rms", "max"}, "rms");
+  v.measure = choose(m, "error", ErrorMeasure::rms);
   v.relative = boolean(m, "relative", true);
   v.tolerance = number(m, "tolerance", v.relative ? "the largest error, relative to the reference's peak"
                                                   : "the largest error, in the quantity's unit",
@@ -806,8 +817,8 @@ void read_structure(const Context& c, Map& m, const std::string& p, int dim, Bod
 void read_joint(const Context& c, Map& m, const std::string& p, int dim, BodySpec& b) {
   if (m.has("joint")) {
     Map j(c, m["joint"], p + ".joint");
-    b.joint.kind = choice(j, "kind", {"hinge", "fixed"}, "");
-    if (b.joint.kind == "hinge") {
+    b.joint.kind = choose(j, "kind", {JointKind::hinge, JointKind::fixed});
+    if (b.joint.kind == JointKind::hinge) {
       b.joint.pivot = vector(j, "pivot", dim, "the point the body turns about (m)");
       b.joint.axis = rotation_axis(j, dim, "the hinge's axis", "body");
       b.joint.stiffness = number(j, "stiffness", "the torsional spring's stiffness (N m/rad)", non_negative, 0.0);
@@ -850,7 +861,7 @@ BodySpec read_body(const Context& c, const Map& top, Map& m, const std::string& 
   b.coupling = choice(m, "coupling", couplings, s.coupling);
   const YAML::Node coupling_node = m.has("coupling") ? m.node()["coupling"] : top.node()["coupling"];
   const std::string coupling_key = m.has("coupling") ? p + ".coupling" : "coupling";
-  if (b.joint.kind != "none" && b.coupling == "koshizuka-oka")
+  if (b.joint.kind != JointKind::none && b.coupling == "koshizuka-oka")
     fail(c, m.node()["joint"], p + ".joint", "a joint is a Bullet constraint: the body needs coupling bullet or bullet-explicit");
   if (b.coupling == "koshizuka-oka" && (b.structure.mass > 0 || b.held_until > 0))
     fail(c, m.node()[b.structure.mass > 0 ? "structure" : "held_until"], p + (b.structure.mass > 0 ? ".structure" : ".held_until"),
@@ -998,14 +1009,14 @@ void read_probes(const Context& c, Map& top, Scene& s) {
       Map m(c, probes[i], p);
       Probe probe;
       probe.name = group_name(m, "/probes", s.probes);
-      probe.kind = choice(m, "kind", {"pressure", "water_level", "force", "contact"}, "");
+      probe.kind = choose(m, "kind", {ProbeKind::pressure, ProbeKind::water_level, ProbeKind::force, ProbeKind::contact});
       if (probe.reads_force()) {
         // on an obstacle: the water's force, or the bodies' contact force (all of them, or one)
         probe.obstacle = text(m, "obstacle", "");
         if (probe.obstacle.empty()) m.missing("obstacle", "the name of the obstacle the probe reads the force on");
         if (std::none_of(s.obstacles.begin(), s.obstacles.end(), [&](const BodySpec& o) { return o.name == probe.obstacle; }))
           fail(c, m.node()["obstacle"], p + ".obstacle", fmt::format("no obstacle is named '{}'", probe.obstacle));
-        if (probe.kind == "contact") {
+        if (probe.kind == ProbeKind::contact) {
           probe.body = text(m, "body", "");
           if (m.has("body") && std::none_of(s.bodies.begin(), s.bodies.end(), [&](const BodySpec& o) { return o.name == probe.body; }))
             fail(c, m.node()["body"], p + ".body", fmt::format("no body is named '{}'", probe.body));
@@ -1018,7 +1029,7 @@ void read_probes(const Context& c, Map& top, Scene& s) {
       }
       probe.position = vector(m, "position", dim, "the probe's point (m)");
       if (m.has("to")) {
-        if (probe.kind != "pressure")
+        if (probe.kind != ProbeKind::pressure)
           fail(c, m.node()["to"], p + ".to", "only a pressure probe reads over a segment (a sensor's face)");
         probe.to = vector(m, "to", dim, "the far end of the sensor's face (m)");
       } else {
@@ -1066,7 +1077,7 @@ void read_damping_zones(const Context& c, Map& top, Scene& s) {
 
 // What a moving tank cannot carry yet.
 void check_tank_motion(const Context& c, Map& top, Scene& s) {
-  if (s.tank.motion.kind != "none") {
+  if (s.tank.motion.kind != TankMotionKind::none) {
     const YAML::Node motion = top.node()["tank"]["motion"];
     if (!s.damping_zones.empty())
       fail(c, motion, "tank.motion", "damping zones stand still in space; a moving tank cannot have them yet");
@@ -1286,14 +1297,15 @@ void emit_tank(YAML::Emitter& e, const Scene& s) {
   emit_list(e, s.tank.size);
   e << YAML::Key << "walls" << YAML::Value << YAML::Flow << s.tank.walls;
   if (s.tank.wall_layers > 0) e << YAML::Key << "wall_layers" << YAML::Value << s.tank.wall_layers;
-  if (const auto& mo = s.tank.motion; mo.kind != "none") {
-    e << YAML::Key << "motion" << YAML::Value << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << mo.kind;
-    const bool rotation = mo.kind == "harmonic_rotation" || mo.quantity == "rotation";
-    if (mo.kind == "table") {
-      e << YAML::Key << "quantity" << YAML::Value << mo.quantity;
+  if (const auto& mo = s.tank.motion; mo.kind != TankMotionKind::none) {
+    e << YAML::Key << "motion" << YAML::Value << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << name(mo.kind);
+    const bool table = mo.kind == TankMotionKind::table;
+    const bool rotation = mo.kind == TankMotionKind::harmonic_rotation || (table && mo.quantity == TableQuantity::rotation);
+    if (table) {
+      e << YAML::Key << "quantity" << YAML::Value << name(mo.quantity);
       e << YAML::Key << "file" << YAML::Value << mo.file_path;  // where it was read: the YAML reads back anywhere
     }
-    if (mo.kind == "harmonic_translation") {
+    if (mo.kind == TankMotionKind::harmonic_translation) {
       e << YAML::Key << "direction" << YAML::Value;
       emit_list(e, mo.direction);
     }
@@ -1305,7 +1317,7 @@ void emit_tank(YAML::Emitter& e, const Scene& s) {
         emit_list(e, mo.axis);
       }
     }
-    if (mo.kind != "table") {
+    if (!table) {
       e << YAML::Key << "amplitude" << YAML::Value << mo.amplitude;
       e << YAML::Key << "angular_frequency" << YAML::Value << mo.angular_frequency;
     }
@@ -1368,11 +1380,11 @@ void emit_bodies(YAML::Emitter& e, const Scene& s) {
       e << YAML::Key << "friction" << YAML::Value << b.friction;
       e << YAML::Key << "restitution" << YAML::Value << b.restitution;
       e << YAML::Key << "coupling" << YAML::Value << b.coupling;
-      if (b.joint.kind != "none") {
-        e << YAML::Key << "joint" << YAML::Value << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << b.joint.kind;
+      if (b.joint.kind != JointKind::none) {
+        e << YAML::Key << "joint" << YAML::Value << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << name(b.joint.kind);
       }
-      if (b.joint.kind == "fixed") e << YAML::EndMap;
-      if (b.joint.kind == "hinge") {
+      if (b.joint.kind == JointKind::fixed) e << YAML::EndMap;
+      if (b.joint.kind == JointKind::hinge) {
         e << YAML::Key << "pivot" << YAML::Value;
         emit_list(e, b.joint.pivot);
         if (s.dimension == 3) {
@@ -1414,7 +1426,7 @@ void emit_probes(YAML::Emitter& e, const Scene& s) {
     e << YAML::Key << "probes" << YAML::Value << YAML::BeginSeq;
     for (const auto& p : s.probes) {
       e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << p.name;
-      e << YAML::Key << "kind" << YAML::Value << p.kind;
+      e << YAML::Key << "kind" << YAML::Value << name(p.kind);
       if (p.reads_force()) {
         e << YAML::Key << "obstacle" << YAML::Value << p.obstacle;
         if (!p.body.empty()) e << YAML::Key << "body" << YAML::Value << p.body;
@@ -1463,9 +1475,9 @@ void emit_validation(YAML::Emitter& e, const Scene& s) {
         e << YAML::Key << "probe" << YAML::Value << v.probe;
         if (!v.component.empty()) e << YAML::Key << "component" << YAML::Value << v.component;
       } else if (v.quantity == "body") {
-        e << YAML::Key << "body" << YAML::Value << v.body << YAML::Key << "value" << YAML::Value << v.value;
-        if (v.value == "position" || v.value == "velocity") e << YAML::Key << "component" << YAML::Value << axes[v.axis];
-        if (v.value == "angle" && s.dimension == 3) {
+        e << YAML::Key << "body" << YAML::Value << v.body << YAML::Key << "value" << YAML::Value << name(v.value);
+        if (v.value == BodyValue::position || v.value == BodyValue::velocity) e << YAML::Key << "component" << YAML::Value << axes[v.axis];
+        if (v.value == BodyValue::angle && s.dimension == 3) {
           e << YAML::Key << "axis" << YAML::Value;
           emit_list(e, v.angle_axis);
         }
@@ -1484,7 +1496,7 @@ void emit_validation(YAML::Emitter& e, const Scene& s) {
       }
       e << YAML::EndMap << YAML::Key << "window" << YAML::Value;
       emit_list(e, {v.from, v.to});
-      e << YAML::Key << "error" << YAML::Value << v.measure << YAML::Key << "relative" << YAML::Value << v.relative;
+      e << YAML::Key << "error" << YAML::Value << name(v.measure) << YAML::Key << "relative" << YAML::Value << v.relative;
       e << YAML::Key << "tolerance" << YAML::Value << v.tolerance << YAML::EndMap;
     }
     e << YAML::EndSeq;

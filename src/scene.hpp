@@ -18,6 +18,77 @@ struct SceneError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A value a scene key chooses among, with its name in scene files. The loader reads the name and
+// to_yaml writes it by these tables, so that the engine sees the value, never the name.
+template <class E>
+struct Named {
+  E value;
+  const char* name;
+};
+
+enum class FluidModel { isph, wcsph };
+enum class KernelFunction { cubic_spline, wendland_c2 };
+enum class Turbulence { none, smagorinsky };  // smagorinsky: Smagorinsky's eddy viscosity (isph)
+enum class PoissonSolver { cg, cholmod };
+enum class Preconditioner { two_level, two_level_additive, jacobi };  // cg's
+enum class DensityDiffusionTerm { none, molteni_colagrossi, antuono };  // wcsph's
+
+inline constexpr std::array<Named<FluidModel>, 2> names(FluidModel) { return {{{FluidModel::isph, "isph"}, {FluidModel::wcsph, "wcsph"}}}; }
+inline constexpr std::array<Named<KernelFunction>, 2> names(KernelFunction) {
+  return {{{KernelFunction::cubic_spline, "cubic_spline"}, {KernelFunction::wendland_c2, "wendland_c2"}}};
+}
+inline constexpr std::array<Named<Turbulence>, 2> names(Turbulence) {
+  return {{{Turbulence::none, "none"}, {Turbulence::smagorinsky, "smagorinsky"}}};
+}
+inline constexpr std::array<Named<PoissonSolver>, 2> names(PoissonSolver) {
+  return {{{PoissonSolver::cg, "cg"}, {PoissonSolver::cholmod, "cholmod"}}};
+}
+inline constexpr std::array<Named<Preconditioner>, 3> names(Preconditioner) {
+  return {{{Preconditioner::two_level, "two_level"}, {Preconditioner::two_level_additive, "two_level_additive"},
+           {Preconditioner::jacobi, "jacobi"}}};
+}
+inline constexpr std::array<Named<DensityDiffusionTerm>, 3> names(DensityDiffusionTerm) {
+  return {{{DensityDiffusionTerm::none, "none"}, {DensityDiffusionTerm::molteni_colagrossi, "molteni_colagrossi"},
+           {DensityDiffusionTerm::antuono, "antuono"}}};
+}
+
+enum class ProbeKind { pressure, water_level, force, contact };
+enum class JointKind { none, hinge, fixed };  // fixed: welded to the world where it starts
+enum class TankMotionKind { none, harmonic_translation, harmonic_rotation, table };
+enum class TableQuantity { translation, rotation };  // what a tank motion's table gives
+enum class BodyValue { position, velocity, speed, angle };  // what a validation entry reads of a body
+enum class ErrorMeasure { rms, max };
+
+inline constexpr std::array<Named<ProbeKind>, 4> names(ProbeKind) {
+  return {{{ProbeKind::pressure, "pressure"}, {ProbeKind::water_level, "water_level"}, {ProbeKind::force, "force"},
+           {ProbeKind::contact, "contact"}}};
+}
+inline constexpr std::array<Named<JointKind>, 3> names(JointKind) {
+  return {{{JointKind::none, "none"}, {JointKind::hinge, "hinge"}, {JointKind::fixed, "fixed"}}};
+}
+inline constexpr std::array<Named<TankMotionKind>, 4> names(TankMotionKind) {
+  return {{{TankMotionKind::none, "none"}, {TankMotionKind::harmonic_translation, "harmonic_translation"},
+           {TankMotionKind::harmonic_rotation, "harmonic_rotation"}, {TankMotionKind::table, "table"}}};
+}
+inline constexpr std::array<Named<TableQuantity>, 2> names(TableQuantity) {
+  return {{{TableQuantity::translation, "translation"}, {TableQuantity::rotation, "rotation"}}};
+}
+inline constexpr std::array<Named<BodyValue>, 4> names(BodyValue) {
+  return {{{BodyValue::position, "position"}, {BodyValue::velocity, "velocity"}, {BodyValue::speed, "speed"},
+           {BodyValue::angle, "angle"}}};
+}
+inline constexpr std::array<Named<ErrorMeasure>, 2> names(ErrorMeasure) {
+  return {{{ErrorMeasure::rms, "rms"}, {ErrorMeasure::max, "max"}}};
+}
+
+// The scene file's name of a chosen value.
+template <class E>
+std::string name(E value) {
+  for (const auto& n : names(value))
+    if (n.value == value) return n.name;
+  throw std::logic_error("a scene value without a name");
+}
+
 // Water at the start: a box (world frame), or the water standing in a container body, `depth` deep were
 // the container upright (in a tilted one, the same amount below a level surface).
 struct WaterBox {
@@ -32,11 +103,12 @@ struct WaterBox {
 // `force` reads the water's force on an obstacle (N), `contact` the force the bodies' contacts put on it
 // (all bodies, or the one named in `body`); both three components per sample.
 struct Probe {
-  std::string name, kind;
+  std::string name;
+  ProbeKind kind = ProbeKind::pressure;
   std::vector<double> position;  // pressure, water_level
   std::vector<double> to;        // empty: a point
   std::string obstacle, body;    // force, contact
-  bool reads_force() const { return kind == "force" || kind == "contact"; }  // on an obstacle, 3 components
+  bool reads_force() const { return kind == ProbeKind::force || kind == ProbeKind::contact; }  // on an obstacle, 3 components
 };
 
 // A wave-absorbing zone (fluid/damping_zone.hpp): damping starts at the plane through `start` normal to
@@ -79,7 +151,7 @@ struct BodySpec {
   // torsional spring and a viscous damper, torque -stiffness angle - damping angular velocity, the angle
   // about the axis measured from the body at orientation 0.
   struct Joint {
-    std::string kind = "none";          // none | hinge | fixed (welded to the world where it starts)
+    JointKind kind = JointKind::none;
     std::vector<double> pivot;          // m, dim components
     std::vector<double> axis{0, 0, 1};  // 3D: the hinge's axis (made unit); 2D: z
     double stiffness = 0;               // N m / rad
@@ -97,7 +169,7 @@ struct ValidationSpec {
   std::string probe;     // probe: its name
   std::string component; // probe: a force's x | y | z | magnitude (empty for a scalar probe)
   std::string body;      // body, draft: its name
-  std::string value;     // body: position | velocity | speed | angle
+  BodyValue value = BodyValue::position;  // body: what it reads
   std::vector<double> angle_axis{0, 0, 1};  // body angle, 3D: about this axis (made unit)
   std::vector<std::string> levels;          // draft: the water_level probes whose mean is the waterline
   // the reference: a CSV table's two named columns, scaled to seconds and the quantity's unit, or a formula
@@ -106,52 +178,10 @@ struct ValidationSpec {
   std::vector<std::array<double, 2>> table;  // (t, value), scaled
   std::string formula;                       // of t (s) and g (|gravity|, m/s^2)
   double from = 0, to = 0;                   // the window (s)
-  std::string measure = "rms";               // rms | max: the error the tolerance bounds
+  ErrorMeasure measure = ErrorMeasure::rms;  // the error the tolerance bounds
   bool relative = true;  // errors over the reference's largest magnitude in the window
   double tolerance = 0;
 };
-
-// A value a scene key chooses among, with its name in scene files. The loader reads the name and
-// to_yaml writes it by these tables, so that the engine sees the value, never the name.
-template <class E>
-struct Named {
-  E value;
-  const char* name;
-};
-
-enum class FluidModel { isph, wcsph };
-enum class KernelFunction { cubic_spline, wendland_c2 };
-enum class Turbulence { none, smagorinsky };  // smagorinsky: Smagorinsky's eddy viscosity (isph)
-enum class PoissonSolver { cg, cholmod };
-enum class Preconditioner { two_level, two_level_additive, jacobi };  // cg's
-enum class DensityDiffusionTerm { none, molteni_colagrossi, antuono };  // wcsph's
-
-inline constexpr std::array<Named<FluidModel>, 2> names(FluidModel) { return {{{FluidModel::isph, "isph"}, {FluidModel::wcsph, "wcsph"}}}; }
-inline constexpr std::array<Named<KernelFunction>, 2> names(KernelFunction) {
-  return {{{KernelFunction::cubic_spline, "cubic_spline"}, {KernelFunction::wendland_c2, "wendland_c2"}}};
-}
-inline constexpr std::array<Named<Turbulence>, 2> names(Turbulence) {
-  return {{{Turbulence::none, "none"}, {Turbulence::smagorinsky, "smagorinsky"}}};
-}
-inline constexpr std::array<Named<PoissonSolver>, 2> names(PoissonSolver) {
-  return {{{PoissonSolver::cg, "cg"}, {PoissonSolver::cholmod, "cholmod"}}};
-}
-inline constexpr std::array<Named<Preconditioner>, 3> names(Preconditioner) {
-  return {{{Preconditioner::two_level, "two_level"}, {Preconditioner::two_level_additive, "two_level_additive"},
-           {Preconditioner::jacobi, "jacobi"}}};
-}
-inline constexpr std::array<Named<DensityDiffusionTerm>, 3> names(DensityDiffusionTerm) {
-  return {{{DensityDiffusionTerm::none, "none"}, {DensityDiffusionTerm::molteni_colagrossi, "molteni_colagrossi"},
-           {DensityDiffusionTerm::antuono, "antuono"}}};
-}
-
-// The scene file's name of a chosen value.
-template <class E>
-std::string name(E value) {
-  for (const auto& n : names(value))
-    if (n.value == value) return n.name;
-  throw std::logic_error("a scene value without a name");
-}
 
 struct Scene {
   std::string file;  // where it was read from
@@ -207,13 +237,13 @@ struct Scene {
   // Prescribed motion of the tank's walls (fluid/tank_motion.hpp); the scene's geometry is the tank at
   // rest, where the motion starts from at t = 0.
   struct TankMotion {
-    std::string kind = "none";  // none | harmonic_translation | harmonic_rotation | table
+    TankMotionKind kind = TankMotionKind::none;
     std::vector<double> direction;           // harmonic_translation: dim components, made unit
     double amplitude = 0;                    // m (translation) or rad (rotation)
     double angular_frequency = 0;            // rad/s
     std::vector<double> pivot;               // rotation: the point the tank turns about (m), dim components
     std::vector<double> axis{0, 0, 1};       // rotation: the axis (3D; 2D: z), made unit
-    std::string quantity;                    // table: translation | rotation
+    TableQuantity quantity = TableQuantity::translation;  // table
     std::string file, file_path;             // table: as the scene gave it, and where it was read
     std::vector<std::vector<double>> rows;   // table: time (s), then dim displacements (m) or the angle (rad)
     bool starts_off_rest = false;            // table: its motion at t = 0 is not zero (the tank starts turned)

@@ -30,9 +30,9 @@ template <int Dim>
 TankMotion<Dim> make_tank_motion(const Scene::TankMotion& mo) {
   const Vec<Dim> pivot = mo.pivot.empty() ? Vec<Dim>::Zero() : to_vec<Dim>(mo.pivot);
   const Eigen::Vector3d axis(mo.axis[0], mo.axis[1], mo.axis[2]);
-  if (mo.kind == "harmonic_translation")
+  if (mo.kind == TankMotionKind::harmonic_translation)
     return TankMotion<Dim>::harmonic_translation(to_vec<Dim>(mo.direction), mo.amplitude, mo.angular_frequency);
-  if (mo.kind == "harmonic_rotation") return TankMotion<Dim>::harmonic_rotation(pivot, axis, mo.amplitude, mo.angular_frequency);
+  if (mo.kind == TankMotionKind::harmonic_rotation) return TankMotion<Dim>::harmonic_rotation(pivot, axis, mo.amplitude, mo.angular_frequency);
   std::vector<double> t;
   for (const auto& r : mo.rows) t.push_back(r[0]);
   std::vector<CubicSpline> splines;
@@ -41,7 +41,7 @@ TankMotion<Dim> make_tank_motion(const Scene::TankMotion& mo) {
     for (const auto& r : mo.rows) y.push_back(r[k]);
     splines.emplace_back(t, y);
   }
-  return TankMotion<Dim>::table(std::move(splines), mo.quantity == "rotation", pivot, axis);
+  return TankMotion<Dim>::table(std::move(splines), mo.quantity == TableQuantity::rotation, pivot, axis);
 }
 
 // What sets the step, for the advice of a run that stopped: the model's own CFL factor.
@@ -104,7 +104,7 @@ void Simulation<Dim>::add_initial_water(const Tank<Dim>& tank) {
   std::vector<Box<Dim>> boxes;
   for (const auto& b : scene.water)
     if (b.container.empty()) boxes.push_back({to_vec<Dim>(b.min), to_vec<Dim>(b.max)});
-  if (scene.tank.motion.kind != "none") tank_motion_ = make_tank_motion<Dim>(scene.tank.motion);
+  if (scene.tank.motion.kind != TankMotionKind::none) tank_motion_ = make_tank_motion<Dim>(scene.tank.motion);
   if (!scene.tank.motion.starts_off_rest) {
     add_water(particles_, tank, boxes, dx);
   } else {
@@ -133,7 +133,7 @@ void Simulation<Dim>::add_bodies(const Tank<Dim>& tank) {
   std::vector<bool> walls(2 * Dim);
   for (int w = 0; w < 2 * Dim; ++w) walls[w] = tank.wall[w];
   bodies_ = std::make_unique<RigidBodies<Dim>>(inputs, g, scene.depth, dx, tank.origin,
-                                               tank.size, walls, scene.tank.motion.kind != "none");
+                                               tank.size, walls, scene.tank.motion.kind != TankMotionKind::none);
   bodies_->add_particles(particles_, kernel_.support());
   // water standing in containers, added after the bodies' particles took their room
   for (const auto& w : scene.water)
@@ -485,8 +485,8 @@ template <int Dim>
 void Simulation<Dim>::add_tank_stage(std::string name, double position_offset, double rate_offset) {
   if (!tank_motion_.moves()) return;
   const auto& mo = scene_.tank.motion;
-  const std::string motion = mo.kind == "table" ? fmt::format("{} from {}", mo.quantity, mo.file)
-                                                : fmt::format("{}, amplitude {}, {} rad/s", mo.kind, mo.amplitude,
+  const std::string motion = mo.kind == TankMotionKind::table ? fmt::format("{} from {}", flotsam::name(mo.quantity), mo.file)
+                                                : fmt::format("{}, amplitude {}, {} rad/s", flotsam::name(mo.kind), mo.amplitude,
                                                               mo.angular_frequency);
   const auto when = [](double offset) { return offset == 0 ? std::string("t") : offset == 1 ? std::string("t + dt") : fmt::format("t + {} dt", offset); };
   add_stage(std::move(name),
@@ -540,7 +540,7 @@ template <int Dim>
 void Simulation<Dim>::declare_output(Output& out) const {
   std::vector<Output::ProbeAttributes> probes;
   for (const auto& probe : scene_.probes)
-    probes.push_back({probe.name, probe.kind, probe.reads_force() ? "N" : probe.kind == "pressure" ? "Pa" : "m",
+    probes.push_back({probe.name, name(probe.kind), probe.reads_force() ? "N" : probe.kind == ProbeKind::pressure ? "Pa" : "m",
                       probe.reads_force() ? 3u : 1u});
   out.declare_probes(probes);
   out.declare_validation(validation_.declared());
@@ -604,7 +604,7 @@ void Simulation<Dim>::sample_probes() {
     const Probe& probe = scene_.probes[q];
     if (probe_obstacle_[q] >= 0) {  // an obstacle's force, as the last step's coupling summed it (N)
       const auto& obstacle = bodies_->bodies()[probe_obstacle_[q]];
-      const Vec3 f = probe.kind == "force"  ? obstacle.force
+      const Vec3 f = probe.kind == ProbeKind::force ? obstacle.force
                      : probe_body_[q] < 0 ? obstacle.contact_force
                      : obstacle.contact_by_body.empty() ? Vec3::Zero()
                                                         : obstacle.contact_by_body[probe_body_[q]];
@@ -612,7 +612,7 @@ void Simulation<Dim>::sample_probes() {
       continue;
     }
     const Vec<Dim> x = frame.to_world(probe_points_[q]);
-    *value++ = probe.kind == "water_level" ? probe_water_level(particles_, kernel_, x, up, probe_scratch_)
+    *value++ = probe.kind == ProbeKind::water_level ? probe_water_level(particles_, kernel_, x, up, probe_scratch_)
                : probe.to.empty()          ? probe_pressure(particles_, kernel_, x)
                                            : probe_pressure_over(particles_, kernel_, x, frame.to_world(to_vec<Dim>(probe.to)),
                                                                  scene_.fluid.spacing);

@@ -54,17 +54,17 @@ Validation<Dim>::Validation(const Scene& scene) : origin_(scene.tank.origin), ha
     } else if (v.quantity == "probe") {
       const Probe& probe = scene.probes[probe_index(v.probe)];
       e.column = column[probe_index(v.probe)];
-      e.unit = probe.reads_force() ? "N" : probe.kind == "pressure" ? "Pa" : "m";
-      e.what = v.component.empty() ? fmt::format("probe {} ({})", v.probe, probe.kind)
-                                   : fmt::format("probe {} ({}), {}", v.probe, probe.kind, v.component);
+      e.unit = probe.reads_force() ? "N" : probe.kind == ProbeKind::pressure ? "Pa" : "m";
+      e.what = v.component.empty() ? fmt::format("probe {} ({})", v.probe, name(probe.kind))
+                                   : fmt::format("probe {} ({}), {}", v.probe, name(probe.kind), v.component);
     } else if (v.quantity == "body") {
       e.body = body_index(v.body);
-      e.unit = v.value == "position" ? "m" : v.value == "angle" ? "rad" : "m/s";
-      e.what = v.value == "position" || v.value == "velocity"
-                   ? fmt::format("body {}, {} {}", v.body, v.value, axis_name[v.axis])
-               : v.value == "angle" && Dim == 3
+      e.unit = v.value == BodyValue::position ? "m" : v.value == BodyValue::angle ? "rad" : "m/s";
+      e.what = v.value == BodyValue::position || v.value == BodyValue::velocity
+                   ? fmt::format("body {}, {} {}", v.body, name(v.value), axis_name[v.axis])
+               : v.value == BodyValue::angle && Dim == 3
                    ? fmt::format("body {}, angle about [{:.3g}]", v.body, fmt::join(v.angle_axis, ", "))
-                   : fmt::format("body {}, {}", v.body, v.value);
+                   : fmt::format("body {}, {}", v.body, name(v.value));
     } else {
       e.body = body_index(v.body);
       for (const auto& name : v.levels) e.levels.push_back(column[probe_index(name)]);
@@ -100,9 +100,9 @@ double Validation<Dim>::quantity(Entry& e, const Particles<Dim>& p, const RigidB
   }
   const auto& body = bodies->bodies()[e.body];
   if (v.quantity == "body") {
-    if (v.value == "position") return body.state.position[v.axis];
-    if (v.value == "velocity") return body.state.velocity[v.axis];
-    if (v.value == "speed") return body.state.velocity.norm();
+    if (v.value == BodyValue::position) return body.state.position[v.axis];
+    if (v.value == BodyValue::velocity) return body.state.velocity[v.axis];
+    if (v.value == BodyValue::speed) return body.state.velocity.norm();
     // angle: the twist of the orientation about the axis, continued across half turns
     const Quaternion& q = body.state.orientation;
     const Vec3 axis(v.angle_axis[0], v.angle_axis[1], v.angle_axis[2]);
@@ -146,7 +146,7 @@ template <int Dim>
 ValidationResult Validation<Dim>::declaration(const Entry& e) const {
   ValidationResult r;
   r.name = e.spec->name, r.what = e.what, r.unit = e.unit, r.tolerance = e.spec->tolerance;
-  r.relative = e.spec->relative, r.measure = e.spec->measure;
+  r.relative = e.spec->relative, r.measure = name(e.spec->measure);
   return r;
 }
 
@@ -190,7 +190,7 @@ std::vector<ValidationResult> Validation<Dim>::results() const {
     }
     if (r.points > 0) r.rms = std::sqrt(sum2 / static_cast<double>(r.points));
     if (v.relative && r.scale > 0) r.rms /= r.scale, r.max /= r.scale;
-    r.error = v.measure == "max" ? r.max : r.rms;
+    r.error = v.measure == ErrorMeasure::max ? r.max : r.rms;
     if (last < v.to - 1e-9)
       r.note = fmt::format("the run ended at t = {:.6g} s, before the window's end ({:.6g} s)", std::max(last, 0.0), v.to);
     else if (r.points == 0)
