@@ -170,7 +170,7 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
                               double dx, const Vec<Dim>& origin, const Vec<Dim>& size, const std::vector<bool>& walls,
                               bool moving_tank)
     : gravity_(to3<Dim>(gravity)), depth_(depth), dx_(dx) {
-  const bool bullet = std::any_of(inputs.begin(), inputs.end(), [](const auto& in) { return in.coupling != "koshizuka-oka"; });
+  const bool bullet = std::any_of(inputs.begin(), inputs.end(), [](const auto& in) { return in.coupling != CouplingModel::koshizuka_oka; });
   if (bullet) world_ = std::make_unique<BulletWorld>(gravity_, Dim == 2, 0.01 * dx);
   const double margin = 0.1 * dx;
   for (int d = 0; d < Dim && world_; ++d)
@@ -213,8 +213,8 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
       for (int d = 0; d < Dim; ++d) b.shape.centre_of_mass[d] = mp.centre[d];
       b.state.position = in.position + in.orientation * mp.centre;  // the scene places the shape's centre
     }
-    b.passive = in.coupling == "koshizuka-oka";
-    b.strong = (in.coupling == "bullet" || in.coupling == "bullet-shell") && !in.projected;
+    b.passive = in.coupling == CouplingModel::koshizuka_oka;
+    b.strong = (in.coupling == CouplingModel::bullet || in.coupling == CouplingModel::bullet_shell) && !in.projected;
     b.projected = in.projected;
     b.held = in.held_until > 0;
     if (in.obstacle) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "bullet_world.hpp"
+#include "coupling_model.hpp"
 #include "interface_quasi_newton.hpp"
 #include "neighbour_list.hpp"
 #include "passive_solid.hpp"
@@ -22,7 +23,8 @@
 namespace flotsam {
 
 struct RigidBodyInput {
-  std::string name, shape_name, coupling;
+  std::string name, shape_name;
+  CouplingModel coupling = CouplingModel::bullet;
   std::vector<double> size;
   std::shared_ptr<const TriangleMesh> mesh;  // shape mesh (3D): closed, in the file's frame, scaled
   double density = 0, mass = 0;  // one of them > 0

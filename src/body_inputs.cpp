@@ -35,7 +35,7 @@ RigidBodyInput rigid_body_input(const BodySpec& b) {
     else in.structure_inertia = Vec3(b.structure.inertia[0], b.structure.inertia[1], b.structure.inertia[2]);
   }
   in.held_until = b.held_until;
-  in.obstacle = b.coupling == "obstacle";
+  in.obstacle = b.coupling == CouplingModel::obstacle;
   return in;
 }
 
@@ -43,8 +43,8 @@ RigidBodyInput rigid_body_input(const BodySpec& b) {
 // the volume integral of the gradient the water takes (docs/coupling.md). A container (hollow), a jointed
 // body and one carrying a structure keep the strongly coupled shell, as `bullet-shell` asks for any body.
 bool solved_in_projection(const Scene& s, const BodySpec& b) {
-  if (b.coupling == "koshizuka-oka") return true;
-  return b.coupling == "bullet" && s.fluid.model == FluidModel::isph && b.shape != "container" && b.joint.kind == JointKind::none &&
+  if (b.coupling == CouplingModel::koshizuka_oka) return true;
+  return b.coupling == CouplingModel::bullet && s.fluid.model == FluidModel::isph && b.shape != "container" && b.joint.kind == JointKind::none &&
          b.structure.mass == 0;
 }
 
@@ -112,7 +112,7 @@ void require_no_overlaps(const Scene& s) {
   for (const Overlap& o : find_overlaps(solids, tolerance)) {
     if (meant(o.a, o.b)) continue;
     // the one to move: a body rather than an obstacle or a wall (walls come last: o.a is never one)
-    const std::size_t moved = specs[o.b] && specs[o.b]->coupling != "obstacle" ? o.b : o.a;
+    const std::size_t moved = specs[o.b] && specs[o.b]->coupling != CouplingModel::obstacle ? o.b : o.a;
     const std::size_t other = moved == o.a ? o.b : o.a;
     if (first_at.empty()) first_at = s.at(keys[moved]);
     lines.push_back(fmt::format("{} and {} overlap by {:.3g} mm (near [{:.4g}]): move it ({}.position) or make it "

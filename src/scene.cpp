@@ -104,6 +104,17 @@ E choose(Map& m, const std::string& key, E fallback) {
   return fallback;
 }
 
+// A key choosing one of `allowed` by their names in scene files, `fallback` when not given.
+template <class E>
+E choose(Map& m, const std::string& key, std::initializer_list<E> allowed, E fallback) {
+  std::vector<std::string> options;
+  for (E e : allowed) options.push_back(name(e));
+  const std::string picked = choice(m, key, options, name(fallback));
+  for (E e : allowed)
+    if (picked == name(e)) return e;
+  return fallback;
+}
+
 // A required key choosing one of `allowed`, by their names in scene files.
 template <class E>
 E choose(Map& m, const std::string& key, std::initializer_list<E> allowed) {
@@ -643,7 +654,9 @@ void apply_override(YAML::Node root, const std::string& kv, Context& c) {
 }
 
 // The coupling models a scene or a body may ask for (docs/coupling.md compares them).
-const std::vector<std::string> couplings = {"bullet", "bullet-explicit", "bullet-shell", "koshizuka-oka"};
+// the couplings a scene may choose (obstacle is the loader's own)
+constexpr std::initializer_list<CouplingModel> couplings = {CouplingModel::bullet, CouplingModel::bullet_explicit,
+                                                           CouplingModel::bullet_shell, CouplingModel::koshizuka_oka};
 
 // The fluid model and its numerics (fluid:).
 void read_fluid(const Context& c, Map& top, Scene& s) {
@@ -858,16 +871,16 @@ BodySpec read_body(const Context& c, const Map& top, Map& m, const std::string& 
   b.friction = number(m, "friction", "the friction coefficient", non_negative, 0.5);
   b.restitution = number(m, "restitution", "the restitution coefficient", {0.0, 1.0}, 0.0);
   read_joint(c, m, p, dim, b);
-  b.coupling = choice(m, "coupling", couplings, s.coupling);
+  b.coupling = choose(m, "coupling", couplings, s.coupling);
   const YAML::Node coupling_node = m.has("coupling") ? m.node()["coupling"] : top.node()["coupling"];
   const std::string coupling_key = m.has("coupling") ? p + ".coupling" : "coupling";
-  if (b.joint.kind != JointKind::none && b.coupling == "koshizuka-oka")
+  if (b.joint.kind != JointKind::none && b.coupling == CouplingModel::koshizuka_oka)
     fail(c, m.node()["joint"], p + ".joint", "a joint is a Bullet constraint: the body needs coupling bullet or bullet-explicit");
-  if (b.coupling == "koshizuka-oka" && (b.structure.mass > 0 || b.held_until > 0))
+  if (b.coupling == CouplingModel::koshizuka_oka && (b.structure.mass > 0 || b.held_until > 0))
     fail(c, m.node()[b.structure.mass > 0 ? "structure" : "held_until"], p + (b.structure.mass > 0 ? ".structure" : ".held_until"),
          "a koshizuka-oka body is its particles, of one density, and moves with the water: a structure or a stop "
          "needs coupling bullet or bullet-explicit");
-  if (b.coupling == "koshizuka-oka" && s.fluid.model != FluidModel::isph)
+  if (b.coupling == CouplingModel::koshizuka_oka && s.fluid.model != FluidModel::isph)
     fail(c, coupling_node, coupling_key,
          "the koshizuka-oka coupling solves the body's particles in the pressure projection: it needs "
          "fluid.model: isph (under wcsph use bullet or bullet-explicit)");
@@ -879,7 +892,7 @@ BodySpec read_body(const Context& c, const Map& top, Map& m, const std::string& 
 
 void read_bodies(const Context& c, Map& top, Scene& s) {
   const int dim = s.dimension;
-  s.coupling = choice(top, "coupling", couplings, "bullet");
+  s.coupling = choose(top, "coupling", couplings, CouplingModel::bullet);
   s.coupling_tolerance = number(top, "coupling_tolerance", "the strong coupling's residual, in units of |g|", {0.0, 1.0, true, false}, 1e-3);
   s.coupling_iterations = integer(top, "coupling_iterations", "the strong coupling's sub-iteration limit", 1, 1000, 30);
   s.depth = number(top, "depth", "the depth of a 2D scene (m)", positive, 1.0);
@@ -922,7 +935,7 @@ void read_obstacles(const Context& c, Map& top, Scene& s) {
       // the bodies' own apply, as against the tank's walls
       b.friction = number(m, "friction", "the friction coefficient", non_negative, 1.0);
       b.restitution = number(m, "restitution", "the restitution coefficient", {0.0, 1.0}, 1.0);
-      b.coupling = "obstacle";
+      b.coupling = CouplingModel::obstacle;
       b.overlaps = read_overlaps(c, m, p);
       require_shape_in_tank(c, m, p, s, b);
       m.finish();
@@ -1348,7 +1361,7 @@ void emit_water(YAML::Emitter& e, const Scene& s) {
 // The coupling defaults and the bodies.
 void emit_bodies(YAML::Emitter& e, const Scene& s) {
   if (!s.bodies.empty()) {
-    e << YAML::Key << "coupling" << YAML::Value << s.coupling;
+    e << YAML::Key << "coupling" << YAML::Value << name(s.coupling);
     e << YAML::Key << "coupling_tolerance" << YAML::Value << s.coupling_tolerance;
     e << YAML::Key << "coupling_iterations" << YAML::Value << s.coupling_iterations;
     if (s.dimension == 2) e << YAML::Key << "depth" << YAML::Value << s.depth;
@@ -1379,7 +1392,7 @@ void emit_bodies(YAML::Emitter& e, const Scene& s) {
       else emit_list(e, b.angular_velocity);
       e << YAML::Key << "friction" << YAML::Value << b.friction;
       e << YAML::Key << "restitution" << YAML::Value << b.restitution;
-      e << YAML::Key << "coupling" << YAML::Value << b.coupling;
+      e << YAML::Key << "coupling" << YAML::Value << name(b.coupling);
       if (b.joint.kind != JointKind::none) {
         e << YAML::Key << "joint" << YAML::Value << YAML::BeginMap << YAML::Key << "kind" << YAML::Value << name(b.joint.kind);
       }

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "coupling_model.hpp"
+
 namespace flotsam {
 
 struct TriangleMesh;
@@ -81,6 +83,12 @@ inline constexpr std::array<Named<ErrorMeasure>, 2> names(ErrorMeasure) {
   return {{{ErrorMeasure::rms, "rms"}, {ErrorMeasure::max, "max"}}};
 }
 
+inline constexpr std::array<Named<CouplingModel>, 5> names(CouplingModel) {
+  return {{{CouplingModel::bullet, "bullet"}, {CouplingModel::bullet_explicit, "bullet-explicit"},
+           {CouplingModel::bullet_shell, "bullet-shell"}, {CouplingModel::koshizuka_oka, "koshizuka-oka"},
+           {CouplingModel::obstacle, "obstacle"}}};
+}
+
 // The scene file's name of a chosen value.
 template <class E>
 std::string name(E value) {
@@ -122,7 +130,8 @@ struct DampingZoneSpec {
 // z axis) in 3D; rectangle (2 full lengths), circle (radius) in 2D; container (inner lengths, the last
 // its height, then the wall thickness; open along the last axis) in both.
 struct BodySpec {
-  std::string name, shape, coupling;
+  std::string name, shape;
+  CouplingModel coupling = CouplingModel::bullet;
   std::vector<double> size;  // box/rectangle: lengths; sphere/circle: {radius}; cylinder: {radius, length};
                              // container: inner lengths, then the wall thickness
   // mesh (3D): the file as the scene gave it, where it was found, its scale, and the checked triangles
@@ -259,7 +268,7 @@ struct Scene {
   std::vector<WaterBox> water;
   std::vector<Probe> probes;
   std::vector<DampingZoneSpec> damping_zones;
-  std::string coupling = "bullet";  // what bodies use unless they say otherwise: bullet (strong) | bullet-explicit
+  CouplingModel coupling = CouplingModel::bullet;  // what bodies use unless they say otherwise
   double coupling_tolerance = 1e-3;  // strong coupling: acceleration residual, in units of |g|
   int coupling_iterations = 30;      // strong coupling: sub-iteration limit per step
   double depth = 1;                 // 2D: the depth (m) that gives bodies their mass and Bullet its shapes

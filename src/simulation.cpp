@@ -566,7 +566,7 @@ void Simulation<Dim>::declare_output(Output& out) const {
     // a passive solid's inertia is its particles' (per unit particle mass times the particle's mass)
     const Eigen::Matrix3d inertia = b.passive ? Eigen::Matrix3d(b.particle_inertia * (b.mass / b.particles))
                                               : Eigen::Matrix3d(b.inertia.asDiagonal());
-    attributes.push_back({b.input.name, shape, b.input.coupling, b.mass, b.volume,
+    attributes.push_back({b.input.name, shape, name(b.input.coupling), b.mass, b.volume,
                           {inertia(0, 0), inertia(0, 1), inertia(0, 2), inertia(1, 0), inertia(1, 1), inertia(1, 2),
                            inertia(2, 0), inertia(2, 1), inertia(2, 2)},
                           {b.shape_origin.x(), b.shape_origin.y(), b.shape_origin.z()},

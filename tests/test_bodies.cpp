@@ -443,7 +443,7 @@ TEST_CASE("an impact of surface water moves the body but is left out of its next
   // Bullet takes both, but the next solve's first trial is the loads it is expected to keep, the impact
   // not among them (Isph::advance gives it once).
   RigidBodyInput in;
-  in.name = "box", in.shape_name = "box", in.coupling = "bullet", in.size = {0.2, 0.1};
+  in.name = "box", in.shape_name = "box", in.coupling = CouplingModel::bullet, in.size = {0.2, 0.1};
   in.density = 500, in.position = Vec3(1, 1, 0), in.velocity = in.angular_velocity = Vec3::Zero();
   in.orientation = Quaternion::Identity();
   const Vec<2> g(0, -9.81);
@@ -471,7 +471,7 @@ TEST_CASE("an impact of surface water moves the body but is left out of its next
   CHECK(body.acceleration.x() == Approx(0.0).margin(1e-9));
   CHECK(body.acceleration.y() == Approx(20.0 / mass - 9.81).epsilon(1e-9));
   // An explicitly coupled body's next solve takes its prediction as it is: the impact stays in it.
-  in.coupling = "bullet-explicit";
+  in.coupling = CouplingModel::bullet_explicit;
   RigidBodies<2> explicit_bodies({in}, g, 1.0, 0.01, Vec<2>(0, 0), Vec<2>(2, 2), {true, true, true, true});
   explicit_bodies.gather_wrench(p, reaction, reaction_body);
   explicit_bodies.step(dt, dt);
@@ -484,7 +484,7 @@ TEST_CASE("water found past a body's first particles is put back to their depth,
   // face), one 3 mm inside (the pressure still holds it) and one dx/2 outside, where water at rest
   // stands. Only the first is moved, back to the first particles' depth (dx/2 under the face).
   RigidBodyInput in;
-  in.name = "box", in.shape_name = "box", in.coupling = "bullet", in.size = {0.1, 0.1};
+  in.name = "box", in.shape_name = "box", in.coupling = CouplingModel::bullet, in.size = {0.1, 0.1};
   in.density = 500, in.position = Vec3(0.5, 0.5, 0), in.velocity = Vec3(0.5, 0, 0), in.angular_velocity = Vec3(0, 0, 2);
   in.orientation = Quaternion(Eigen::AngleAxisd(0.3, Vec3::UnitZ()));
   const double dx = 0.01;
