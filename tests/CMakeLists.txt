@@ -76,6 +76,11 @@ endif()
 if(DEBIAN_PYTHON)
   add_test(NAME added_mass_tool_self_test COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/added_mass_2d.py --self-test)
 endif()
+# The rule that a function reads at once: none in src/, fluid/, bodies/ over 120 lines (tools/function_lengths.py).
+if(DEBIAN_PYTHON)
+  add_test(NAME no_function_over_120_lines COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/function_lengths.py
+           --root ${PROJECT_SOURCE_DIR})
+endif()
 # tools/angle_decay.py (peaks, damping ratio per cycle, settling time) on a damped oscillator it knows.
 if(DEBIAN_PYTHON)
   add_test(NAME angle_decay_tool_self_test COMMAND ${DEBIAN_PYTHON} ${PROJECT_SOURCE_DIR}/tools/angle_decay.py --self-test)
