@@ -403,15 +403,14 @@ void read_validation_quantity(const Context& c, Map& m, const std::string& p, co
   if (!m.has("quantity")) m.missing("quantity", "a mapping with one of front, probe, body, draft");
   Map q(c, m["quantity"], p + ".quantity");
   std::vector<std::string> given;
-  for (const char* k : {"front", "probe", "body", "draft"})
-    if (q.has(k)) given.push_back(k);
+  for (const auto& n : names(ValidationQuantity{}))
+    if (q.has(n.name)) given.push_back(n.name), v.quantity = n.value;
   if (given.size() != 1)
     fail(c, q.node(), p + ".quantity", fmt::format("expected exactly one of front, probe, body, draft, got {}",
                                               given.empty() ? "none" : fmt::format("{}", fmt::join(given, " and "))));
-  v.quantity = given[0];
-  if (v.quantity == "front") {
+  if (v.quantity == ValidationQuantity::front) {
     v.axis = axis_index(axes, choice(q, "front", axes, ""));  // the water's largest coordinate, from the tank's origin
-  } else if (v.quantity == "probe") {
+  } else if (v.quantity == ValidationQuantity::probe) {
     v.probe = text(q, "probe", "");
     const Probe& probe = find_probe(c, q, "probe", v.probe, s);
     if (probe.reads_force()) {
@@ -424,10 +423,11 @@ void read_validation_quantity(const Context& c, Map& m, const std::string& p, co
                        probe.name));
     }
   } else {
-    v.body = text(q, v.quantity, "");
+    const std::string key = name(v.quantity);
+    v.body = text(q, key, "");
     if (std::none_of(s.bodies.begin(), s.bodies.end(), [&](const BodySpec& b) { return b.name == v.body; }))
-      fail(c, q.node()[v.quantity], q.path(v.quantity), fmt::format("no body is named '{}'", v.body));
-    if (v.quantity == "body") {
+      fail(c, q.node()[key], q.path(key), fmt::format("no body is named '{}'", v.body));
+    if (v.quantity == ValidationQuantity::body) {
       v.value = choose(q, "value", {BodyValue::position, BodyValue::velocity, BodyValue::speed, BodyValue::angle});
       if (v.value == BodyValue::position || v.value == BodyValue::velocity) {
         v.axis = axis_index(axes, choice(q, "component", axes, ""));
@@ -1482,12 +1482,12 @@ void emit_validation(YAML::Emitter& e, const Scene& s) {
     for (const auto& v : s.validation) {
       e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << v.name;
       e << YAML::Key << "quantity" << YAML::Value << YAML::BeginMap;
-      if (v.quantity == "front") {
+      if (v.quantity == ValidationQuantity::front) {
         e << YAML::Key << "front" << YAML::Value << axes[v.axis];
-      } else if (v.quantity == "probe") {
+      } else if (v.quantity == ValidationQuantity::probe) {
         e << YAML::Key << "probe" << YAML::Value << v.probe;
         if (!v.component.empty()) e << YAML::Key << "component" << YAML::Value << v.component;
-      } else if (v.quantity == "body") {
+      } else if (v.quantity == ValidationQuantity::body) {
         e << YAML::Key << "body" << YAML::Value << v.body << YAML::Key << "value" << YAML::Value << name(v.value);
         if (v.value == BodyValue::position || v.value == BodyValue::velocity) e << YAML::Key << "component" << YAML::Value << axes[v.axis];
         if (v.value == BodyValue::angle && s.dimension == 3) {

@@ -60,6 +60,7 @@ enum class TankMotionKind { none, harmonic_translation, harmonic_rotation, table
 enum class TableQuantity { translation, rotation };  // what a tank motion's table gives
 enum class BodyValue { position, velocity, speed, angle };  // what a validation entry reads of a body
 enum class ErrorMeasure { rms, max };
+enum class ValidationQuantity { front, probe, body, draft };  // what a validation entry compares
 
 inline constexpr std::array<Named<ProbeKind>, 4> names(ProbeKind) {
   return {{{ProbeKind::pressure, "pressure"}, {ProbeKind::water_level, "water_level"}, {ProbeKind::force, "force"},
@@ -78,6 +79,10 @@ inline constexpr std::array<Named<TableQuantity>, 2> names(TableQuantity) {
 inline constexpr std::array<Named<BodyValue>, 4> names(BodyValue) {
   return {{{BodyValue::position, "position"}, {BodyValue::velocity, "velocity"}, {BodyValue::speed, "speed"},
            {BodyValue::angle, "angle"}}};
+}
+inline constexpr std::array<Named<ValidationQuantity>, 4> names(ValidationQuantity) {
+  return {{{ValidationQuantity::front, "front"}, {ValidationQuantity::probe, "probe"}, {ValidationQuantity::body, "body"},
+           {ValidationQuantity::draft, "draft"}}};
 }
 inline constexpr std::array<Named<ErrorMeasure>, 2> names(ErrorMeasure) {
   return {{{ErrorMeasure::rms, "rms"}, {ErrorMeasure::max, "max"}}};
@@ -173,7 +178,7 @@ struct BodySpec {
 // (src/validation.hpp, docs/scene-files.md).
 struct ValidationSpec {
   std::string name;
-  std::string quantity;  // front | probe | body | draft
+  ValidationQuantity quantity = ValidationQuantity::front;
   int axis = 0;          // front: the coordinate it reads; body: the component of `value` (x, y, z)
   std::string probe;     // probe: its name
   std::string component; // probe: a force's x | y | z | magnitude (empty for a scalar probe)

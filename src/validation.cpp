@@ -48,16 +48,16 @@ Validation<Dim>::Validation(const Scene& scene) : origin_(scene.tank.origin), ha
   for (const auto& v : scene.validation) {
     Entry e;
     e.spec = &v;
-    if (v.quantity == "front") {
+    if (v.quantity == ValidationQuantity::front) {
       e.what = fmt::format("the water's front along {}", axis_name[v.axis]);
       e.unit = "m";
-    } else if (v.quantity == "probe") {
+    } else if (v.quantity == ValidationQuantity::probe) {
       const Probe& probe = scene.probes[probe_index(v.probe)];
       e.column = column[probe_index(v.probe)];
       e.unit = probe.reads_force() ? "N" : probe.kind == ProbeKind::pressure ? "Pa" : "m";
       e.what = v.component.empty() ? fmt::format("probe {} ({})", v.probe, name(probe.kind))
                                    : fmt::format("probe {} ({}), {}", v.probe, name(probe.kind), v.component);
-    } else if (v.quantity == "body") {
+    } else if (v.quantity == ValidationQuantity::body) {
       e.body = body_index(v.body);
       e.unit = v.value == BodyValue::position ? "m" : v.value == BodyValue::angle ? "rad" : "m/s";
       e.what = v.value == BodyValue::position || v.value == BodyValue::velocity
@@ -81,7 +81,7 @@ double Validation<Dim>::quantity(Entry& e, const Particles<Dim>& p, const RigidB
                                  const std::vector<double>& probe_values) const {
   const ValidationSpec& v = *e.spec;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  if (v.quantity == "front") {
+  if (v.quantity == ValidationQuantity::front) {
     const int a = v.axis;
     double front = -std::numeric_limits<double>::infinity();
 #pragma omp parallel for reduction(max : front) schedule(static)
@@ -89,7 +89,7 @@ double Validation<Dim>::quantity(Entry& e, const Particles<Dim>& p, const RigidB
       if (p.kind[i] == ParticleKind::water) front = std::max(front, p.position[i][a]);
     return front - origin_[a];
   }
-  if (v.quantity == "probe") {
+  if (v.quantity == ValidationQuantity::probe) {
     if (v.component.empty()) return probe_values[e.column];
     if (v.component == "magnitude")
       return std::sqrt(probe_values[e.column] * probe_values[e.column] +
@@ -99,7 +99,7 @@ double Validation<Dim>::quantity(Entry& e, const Particles<Dim>& p, const RigidB
     return probe_values[e.column + a];
   }
   const auto& body = bodies->bodies()[e.body];
-  if (v.quantity == "body") {
+  if (v.quantity == ValidationQuantity::body) {
     if (v.value == BodyValue::position) return body.state.position[v.axis];
     if (v.value == BodyValue::velocity) return body.state.velocity[v.axis];
     if (v.value == BodyValue::speed) return body.state.velocity.norm();
