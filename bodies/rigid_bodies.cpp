@@ -405,14 +405,9 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
     contact_work_ += 0.5 * dt * (body.contact_force.dot(body.state.velocity + previous_[b].velocity) +
                                  body.contact_torque.dot(body.state.angular_velocity + previous_[b].angular_velocity));
     // The next step's pressure solve sees the body with the contacts it is expected to keep, not with
-    // the impulse of an impact: that stopped the body within this step, and carried into the next one
-    // as an acceleration of the wall it pushed the water off the body (a circle landing at 0.6 m/s was
-    // thrown back up at 2.5 m/s). A resting contact holds at most the other loads.
-    // A strongly coupled body's first trial leaves out the impact of surface water on it too: the next
-    // solve does not repeat it (carried over, it put the first trials of the flood's light boxes
-    // 30-50 m/s^2 off the solve's answer). An explicitly coupled body keeps it: its prediction is the
-    // acceleration the next solve takes as it is, and without the impact's share the neutrally buoyant
-    // box of the stability suite gained 8-80 % of its energy instead of 0.15 % (docs/methods.md).
+    // an impact's impulse, which already stopped the body within this step (carried on, it threw a
+    // landing circle back up). A strongly coupled body's first trial leaves out the surface water's
+    // impact too; an explicitly coupled one keeps it, as its next solve does (docs/methods.md).
     const Vec3 force = body.strong ? Vec3(body.force - body.impact_force) : body.force;
     const Vec3 torque = body.strong ? Vec3(body.torque - body.impact_torque) : body.torque;
     body.acceleration = predicted_acceleration(body, gravity_, force, torque);

@@ -179,13 +179,10 @@ void Isph<Dim>::advance(double dt) {
   const double dx = dx_;
   // The water's lost momentum goes to the body it ran into. Of the surface water running into a body
   // of mass M this step, m_c in all, each particle loses s of its relative normal velocity and the body
-  // takes that momentum: s = M / (M + m_c) (an inelastic meeting, both ending at one normal velocity)
-  // where the water outweighs the body, s = M / (M + m_c^2 / M) -> 1 where the body is much heavier,
-  // continuous at m_c = M. With s = 1 a body lighter than the water at its waterline took back more
-  // than its own momentum each step after its coupled solve: a light cube in 3D (its waterline some 20
-  // particles of 8 g against its 50 g) rocked sixteen-fold a step and blew up in 11 steps. The plain
-  // inelastic share for heavy bodies too made a falling 20000 kg/m³ box's explicit run gain 39.5 % at
-  // 0.29 s; with s -> 1 it gains 2.69 %, as before. Obstacles are walls: s = 1 (docs/stability.md).
+  // takes that momentum: s = M / (M + m_c) (an inelastic meeting) where the water outweighs the body,
+  // s = M / (M + m_c^2 / M) -> 1 where the body is much heavier, continuous at m_c = M; obstacles are
+  // walls, s = 1. With s = 1 light bodies blew up, with the plain share heavy ones gained energy
+  // (docs/methods.md, the shell's coupling).
   auto meets_inelastically = [&](std::uint32_t j) {
     return par_.body_reactions && p_.kind[j] == ParticleKind::body && !std::isinf(par_.body_masses[p_.body[j]]);
   };

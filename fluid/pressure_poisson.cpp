@@ -83,21 +83,12 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
         known += a * p.pressure[j];
       }
     });
-    // Impact: water arriving at the wall must lose its mean normal velocity within the step, and water
-    // leaving it is held back alike (a suction the clipped water pressure then bounds). Linear in the
-    // mean approach speed: a rectified max(0, .) made the projection expansive, still water gained
-    // energy and a closed tank full of water blew up in 0.3 s (docs/validation.md).
-    // Not for bodies: their velocity is in the water rows' divergence instead (above), which lets the water
-    // follow a body that moves away too; with the impact term the force on a sinking circle was ten times
-    // noisier and set it spinning (docs/methods.md).
-    // A container holds its water as a tank does, and an obstacle stands as one: their rows take it too.
-    // At the tank's walls the mean is over the first column of water only, the water a spacing off the
-    // wall particle along its normal (the deeper layers have none within reach, and no impact term).
-    // Over the whole support, the second column's sideways noise entered the first layer's condition and
-    // drove a zigzag of that column that grew until still water sloshed from about 11 s (a still tank
-    // at dx = 0.02 m: 1.4 m/s after 12 s; with the first column, below 2.1 mm/s to 30 s). Where a body's
-    // particles are in the support the mean over it is kept: with the first column there too, the 2D
-    // flood's debris jam test blew up (docs/stability.md).
+    // Impact: water arriving at the wall loses its mean normal velocity within the step, and water
+    // leaving it is held back alike, linear in the mean approach speed (rectified, still water gained
+    // energy). Not for bodies, whose velocity is in the water rows' divergence; containers and obstacles
+    // take it as walls. At the tank's walls the mean is over the first column of water only (over the
+    // whole support, still water sloshed from about 11 s), but where a body's particles are in the
+    // support over the whole of it (docs/methods.md, "One ISPH step", the walls' condition).
     const bool walled = p.kind[i] != ParticleKind::body || is_walled_row(p, i);
     const bool first_only = p.kind[i] == ParticleKind::wall && !by_body;
     const double approach = first_only ? (first_weight > 0 ? first_sum / first_weight : 0.0) : approach_sum / diag;

@@ -239,18 +239,11 @@ inline double velocity_divergence(const Particles<Dim>& p, const KernelPairs<Dim
 // The corrected difference form of the pressure gradient at particle i,
 // L_i sum_j V (P_j - P~_i) grad_i W_ij over all its neighbours: exact for a linear pressure even where
 // the free surface cuts the support. P~_i is the value at x_i of the local least-squares fit
-// P_j ~ a + b . (x_j - x_i) (weights W, the particle included), where the fit is wanted, else P_i.
-// Where the free surface cuts the support, sum_j V grad W_ij != 0 and with P_i the form carries a
-// self-term -P_i L_i sum_j V grad W_ij: a particle a little above its neighbours' pressure is pushed
-// inwards by its own excess, its density rises and the relaxation term raises its pressure again. That
-// odd-even feedback made still water unstable at small steps and a sloshing tank gain energy
-// (docs/validation.md); the fit's value has no particle-scale excess and equals P_i for a linear
-// pressure. Only for interior particles in all-water neighbourhoods with a fair spread: next to walls and
-// bodies, and for spray, P_i is kept (the fit there sharpened the impact peaks); so it is for the
-// free-surface particles, whose P_i is their Dirichlet value (with the fit there still water slowly went
-// unstable: 5.6e-2 J after 8 s). One pass over the neighbours gathers both
-// sum_j P_j grad W_ij and sum_j grad W_ij, and the fit's moments. `water_only`: whether all of i's
-// neighbours are water (summation_density's pass tells), so that the others gather no fit.
+// P_j ~ a + b . (x_j - x_i) (weights W, the particle included) for interior particles whose neighbours
+// are all water with a fair spread, else P_i: the fit removes the self-term's odd-even feedback that made
+// still water unstable (the histories: docs/methods.md, "One ISPH step", the gradient). One pass gathers
+// sum_j P_j grad W_ij, sum_j grad W_ij and the fit's moments. `water_only`: all of i's neighbours are
+// water (summation_density's pass tells).
 template <int Dim>
 inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, const Kernel<Dim>& k,
                                   const Eigen::Matrix<double, Dim, Dim>& L, std::size_t i, bool water_only) {
