@@ -93,37 +93,33 @@ std::vector<std::vector<double>> read_motion_table(const std::string& path, std:
 }
 
 // tank.motion: what moves the tank, checked against the run's time span.
-// A key choosing one of a scene enum's values, by its name in scene files; `fallback` when not given.
+// A key choosing one of `allowed` by their names in scene files: `fallback` (a name) when not given,
+// required when that is empty.
 template <class E>
-E choose(Map& m, const std::string& key, E fallback) {
+E choose_among(Map& m, const std::string& key, const std::vector<E>& allowed, const std::string& fallback) {
   std::vector<std::string> options;
-  for (const auto& n : names(fallback)) options.push_back(n.name);
-  const std::string picked = choice(m, key, options, name(fallback));
-  for (const auto& n : names(fallback))
-    if (picked == n.name) return n.value;
-  return fallback;
+  for (E e : allowed) options.push_back(name(e));
+  const std::string picked = choice(m, key, options, fallback);
+  for (E e : allowed)
+    if (picked == name(e)) return e;
+  return allowed.front();  // choice() returns one of the options or fails
 }
 
-// A key choosing one of `allowed` by their names in scene files, `fallback` when not given.
+template <class E>
+E choose(Map& m, const std::string& key, E fallback) {  // any of the enum's values
+  std::vector<E> all;
+  for (const auto& n : names(fallback)) all.push_back(n.value);
+  return choose_among(m, key, all, name(fallback));
+}
+
 template <class E>
 E choose(Map& m, const std::string& key, std::initializer_list<E> allowed, E fallback) {
-  std::vector<std::string> options;
-  for (E e : allowed) options.push_back(name(e));
-  const std::string picked = choice(m, key, options, name(fallback));
-  for (E e : allowed)
-    if (picked == name(e)) return e;
-  return fallback;
+  return choose_among(m, key, std::vector<E>(allowed), name(fallback));
 }
 
-// A required key choosing one of `allowed`, by their names in scene files.
 template <class E>
-E choose(Map& m, const std::string& key, std::initializer_list<E> allowed) {
-  std::vector<std::string> options;
-  for (E e : allowed) options.push_back(name(e));
-  const std::string picked = choice(m, key, options, "");
-  for (E e : allowed)
-    if (picked == name(e)) return e;
-  return *allowed.begin();
+E choose(Map& m, const std::string& key, std::initializer_list<E> allowed) {  // required
+  return choose_among(m, key, std::vector<E>(allowed), "");
 }
 
 void read_tank_motion(const Context& c, Map& tank, Scene& s) {

@@ -226,9 +226,9 @@ void print_finished(const RunRecord& r, std::size_t k, std::size_t count, const 
 }
 
 // Runs every combination, `parallel` at once.
-std::vector<RunRecord> run_all(const Study& study, const std::string& program, int parallel) {
+std::vector<RunRecord> run_all(const Study& study, const std::vector<std::vector<std::string>>& combos,
+                               const std::string& program, int parallel) {
   namespace fs = std::filesystem;
-  const auto combos = study.combinations();
   std::vector<std::string> env = child_environment();
   std::vector<char*> envp;
   for (auto& e : env) envp.push_back(e.data());
@@ -337,9 +337,10 @@ int run_study(const Study& study, const std::string& program) {
   fs::create_directories(study.output);
   const long cores = std::max(1L, sysconf(_SC_NPROCESSORS_ONLN));
   const int parallel = study.parallel > 0 ? study.parallel : static_cast<int>(std::max(1L, cores / study.threads));
-  fmt::print("study {}: {} runs of {} ({} at once, {} thread{} each) -> {}/\n", study.name, study.combinations().size(),
-             study.scene, parallel, study.threads, study.threads > 1 ? "s" : "", study.output);
-  const std::vector<RunRecord> runs = run_all(study, program, parallel);
+  const auto combos = study.combinations();
+  fmt::print("study {}: {} runs of {} ({} at once, {} thread{} each) -> {}/\n", study.name, combos.size(), study.scene,
+             parallel, study.threads, study.threads > 1 ? "s" : "", study.output);
+  const std::vector<RunRecord> runs = run_all(study, combos, program, parallel);
   write_tables(study, runs, parallel);
   write_plots(study, runs);
   const fs::path dir(study.output);

@@ -22,21 +22,18 @@ def blank(text):
 def long_functions(path, limit):
     code = blank(open(path, encoding='utf-8').read())
     found, depth, header, start, line = [], 0, '', None, 1
-    namespaces = 0
     for ch in code:
         if ch == '\n':
             line += 1
         if ch == '{':
             if depth == 0 and re.search(r'\bnamespace\b[\w:\s]*$', header):
-                namespaces += 1
                 header = ''
                 continue
             if depth == 0:
                 start, opened_by = line, header
             depth += 1
         elif ch == '}':
-            if depth == 0:
-                namespaces -= 1
+            if depth == 0:  # a namespace's end
                 header = ''
                 continue
             depth -= 1
