@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "scene.hpp"
+#include "scene_error.hpp"
 
 namespace flotsam::checked_yaml {
 

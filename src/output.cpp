@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <unistd.h>
 
-#include "validation.hpp"
+#include "validation_result.hpp"
 
 namespace flotsam {
 

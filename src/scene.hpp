@@ -10,15 +10,11 @@
 #include <vector>
 
 #include "coupling_model.hpp"
+#include "scene_error.hpp"
 
 namespace flotsam {
 
 struct TriangleMesh;
-
-// An error in a scene file; the message starts with file:line:column (or "--set key") and names the key.
-struct SceneError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // A value a scene key chooses among, with its name in scene files. The loader reads the name and
 // to_yaml writes it by these tables, so that the engine sees the value, never the name.

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "checked_yaml.hpp"
+#include "scene.hpp"
 #include "svg_plot.hpp"
 
 extern char** environ;
