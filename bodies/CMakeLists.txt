@@ -11,6 +11,6 @@ target_compile_definitions(bullet_dep INTERFACE BT_USE_DOUBLE_PRECISION)
 # BulletDynamics depends on BulletCollision, which depends on LinearMath: link in that order
 target_link_libraries(bullet_dep INTERFACE ${BULLET_BulletDynamics} ${BULLET_BulletCollision} ${BULLET_LinearMath})
 
-add_library(flotsam_bodies STATIC shape.cpp triangle_mesh.cpp bullet_world.cpp passive_solid.cpp interface_quasi_newton.cpp rigid_bodies.cpp overlaps.cpp)
-target_include_directories(flotsam_bodies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(flotsam_bodies STATIC body_shape.cpp shapes/shape.cpp shapes/box.cpp shapes/sphere.cpp shapes/cylinder.cpp shapes/container.cpp shapes/mesh.cpp triangle_mesh.cpp bullet_world.cpp passive_solid.cpp interface_quasi_newton.cpp rigid_bodies.cpp overlaps.cpp)
+target_include_directories(flotsam_bodies PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/shapes)
 target_link_libraries(flotsam_bodies PUBLIC flotsam_fluid PRIVATE bullet_dep flotsam_warnings fmt::fmt)

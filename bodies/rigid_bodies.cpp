@@ -1,5 +1,7 @@
 #include "rigid_bodies.hpp"
 
+#include "triangle_mesh.hpp"
+
 #include <btBulletDynamicsCommon.h>
 #include <omp.h>
 
@@ -102,8 +104,8 @@ Vec3 predicted_angular_acceleration(const RigidBody<Dim>& b, const Vec3& gravity
   return world_inertia(b).ldlt().solve(total);
 }
 
-// A primitive's or a container's mass, centre of mass (shape frame) and principal inertia, with the
-// structure it carries. A container is its boxes; a primitive's own inertia is Bullet's formula's.
+// A shape's mass, centre of mass (shape frame) and principal inertia, with the structure it carries: the
+// shape's pieces (shapes/shape.hpp) and the structure, by parallel axes.
 struct MassProperties {
   double mass = 0;
   Vec3 centre = Vec3::Zero(), inertia = Vec3::Zero();
@@ -112,21 +114,8 @@ struct MassProperties {
 template <int Dim>
 MassProperties mass_properties(const BodyShape<Dim>& shape, const RigidBodyInput& in, double depth, double margin) {
   const double density = in.mass > 0 ? in.mass / shape.volume(depth) : in.density;
-  // pieces: mass, centre (shape frame), inertia about that centre (body axes, diagonal)
-  std::vector<std::tuple<double, Vec3, Vec3>> pieces;
-  if (shape.kind == ShapeKind::container) {
-    for (const auto& [c, h] : shape.container_boxes()) {
-      Vec3 len = Vec3::Constant(depth);
-      for (int d = 0; d < Dim; ++d) len[d] = 2 * h[d];
-      const double m = density * len.prod();
-      const Vec3 L2 = len.cwiseProduct(len);
-      pieces.emplace_back(m, to3<Dim>(c), Vec3(L2.y() + L2.z(), L2.x() + L2.z(), L2.x() + L2.y()) * (m / 12));
-    }
-  } else {
-    const double m = density * shape.volume(depth);
-    pieces.emplace_back(m, Vec3::Zero(), BulletWorld::local_inertia(*shape.bullet_shape(depth, margin), m));
-  }
-  if (in.structure_mass > 0) pieces.emplace_back(in.structure_mass, in.structure_centre, in.structure_inertia);
+  std::vector<MassPiece> pieces = shape.shape->mass_pieces(density, depth, margin);
+  if (in.structure_mass > 0) pieces.push_back({in.structure_mass, in.structure_centre, in.structure_inertia});
   MassProperties out;
   for (const auto& [m, c, I] : pieces) out.mass += m, out.centre += m * c;
   out.centre /= out.mass;
@@ -185,28 +174,30 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
     RigidBody<Dim> b;
     b.input = in;
     b.state = {in.position, in.velocity, in.angular_velocity, in.orientation};
-    if (in.mesh) {
-      // Volume integrals of the mesh; the body frame on its centroid and principal axes.
-      const MeshMassProperties mp = in.mesh->mass_properties();
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(mp.inertia);
-      Eigen::Matrix3d axes = principal.eigenvectors();
-      if (axes.determinant() < 0) axes.col(2) *= -1;  // a rotation, not a reflection
-      auto mesh = std::make_shared<TriangleMesh>(*in.mesh);
-      mesh->to_frame(mp.centroid, axes);
-      b.shape.kind = ShapeKind::mesh;
-      b.shape.mesh = std::move(mesh);
-      b.volume = mp.volume;
-      b.mass = in.mass > 0 ? in.mass : in.density * b.volume;
-      b.inertia = principal.eigenvalues() * (b.mass / b.volume);
-      b.shape_origin = mp.centroid;
-      b.shape_axes = Quaternion(axes);
-      b.state.position = in.position + in.orientation * mp.centroid;
-      b.state.orientation = (in.orientation * b.shape_axes).normalized();
+    if (const auto* spec = std::get_if<MeshSpec>(&in.shape)) {
+      if constexpr (Dim == 2) throw std::logic_error("a mesh is a 3D shape");
+      else {
+        // Volume integrals of the mesh; the body frame on its centroid and principal axes.
+        const MeshMassProperties mp = spec->mesh->mass_properties();
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> principal(mp.inertia);
+        Eigen::Matrix3d axes = principal.eigenvectors();
+        if (axes.determinant() < 0) axes.col(2) *= -1;  // a rotation, not a reflection
+        auto mesh = std::make_shared<TriangleMesh>(*spec->mesh);
+        mesh->to_frame(mp.centroid, axes);
+        b.shape.shape = std::make_shared<MeshShape>(std::move(mesh));
+        b.volume = mp.volume;
+        b.mass = in.mass > 0 ? in.mass : in.density * b.volume;
+        b.inertia = principal.eigenvalues() * (b.mass / b.volume);
+        b.shape_origin = mp.centroid;
+        b.shape_axes = Quaternion(axes);
+        b.state.position = in.position + in.orientation * mp.centroid;
+        b.state.orientation = (in.orientation * b.shape_axes).normalized();
+      }
     } else {
-      b.shape = BodyShape<Dim>::from_scene(in.shape_name, in.size);
+      b.shape.shape = make_shape<Dim>(in.shape);
       b.volume = b.shape.volume(depth);
     }
-    if (!in.mesh && !in.obstacle) {  // an obstacle has no mass: it is placed by its shape's centre
+    if (!std::holds_alternative<MeshSpec>(in.shape) && !in.obstacle) {  // an obstacle has no mass: it is placed by its shape's centre
       const MassProperties mp = mass_properties(b.shape, in, depth, margin);
       b.mass = mp.mass;
       b.inertia = mp.inertia;
@@ -297,16 +288,17 @@ template <int Dim>
 std::size_t RigidBodies<Dim>::fill_container(Particles<Dim>& p, std::size_t k, double depth, const Vec<Dim>& up) const {
   const RigidBody<Dim>& b = bodies_[k];
   const BodyShape<Dim>& shape = b.shape;
+  const Vec<Dim>& cavity = dynamic_cast<const ContainerShape<Dim>&>(*shape.shape).inner_half();
   // The cavity's lattice, dx/2 from its inner faces, up to the rim (shape frame), and where it stands.
   constexpr int top = Dim - 1;
   Eigen::Matrix<int, Dim, 1> n;
-  for (int d = 0; d < Dim; ++d) n[d] = std::max(1, static_cast<int>(std::floor(2 * shape.half[d] / dx_ + 1e-9)));
+  for (int d = 0; d < Dim; ++d) n[d] = std::max(1, static_cast<int>(std::floor(2 * cavity[d] / dx_ + 1e-9)));
   std::vector<Vec<Dim>> world;
   std::vector<double> height;
   Eigen::Matrix<int, Dim, 1> i = Eigen::Matrix<int, Dim, 1>::Zero();
   for (;;) {
     Vec<Dim> s;
-    for (int d = 0; d < Dim; ++d) s[d] = (d == top ? 0.0 : -shape.half[d]) + (i[d] + 0.5) * dx_;
+    for (int d = 0; d < Dim; ++d) s[d] = (d == top ? 0.0 : -cavity[d]) + (i[d] + 0.5) * dx_;
     world.push_back(from3<Dim>(b.state.position + b.state.orientation * to3<Dim>(Vec<Dim>(s - shape.centre_of_mass))));
     height.push_back(world.back().dot(up));
     int d = 0;
@@ -320,7 +312,7 @@ std::size_t RigidBodies<Dim>::fill_container(Particles<Dim>& p, std::size_t k, d
   count *= static_cast<std::size_t>(std::max(0L, std::lround(depth / dx_)));
   if (count > world.size())
     throw std::runtime_error(fmt::format("container '{}' holds {} m of water at most, not {} m", b.input.name,
-                                         2 * shape.half[top], depth));
+                                         2 * cavity[top], depth));
   std::vector<std::size_t> order(world.size());
   for (std::size_t j = 0; j < order.size(); ++j) order[j] = j;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t c) { return height[a] < height[c]; });
@@ -471,7 +463,7 @@ std::size_t RigidBodies<Dim>::keep_water_out(Particles<Dim>& p, const NeighbourL
       if (b < 0) break;
       const RigidBody<Dim>& body = bodies_[b];
       // a container's walls face its cavity through their whole thickness: the way out is not known
-      if (body.shape.kind == ShapeKind::container) continue;
+      if (body.shape.shape->holds_water()) continue;
       const RigidState& s = body.state;
       Vec<Dim> normal;
       const double d = body.shape.signed_distance(

@@ -18,15 +18,15 @@
 #include "neighbour_list.hpp"
 #include "passive_solid.hpp"
 #include "particles.hpp"
-#include "shape.hpp"
+#include "body_shape.hpp"
+#include "shape_spec.hpp"
 
 namespace flotsam {
 
 struct RigidBodyInput {
-  std::string name, shape_name;
+  std::string name;
+  ShapeSpec shape;  // a mesh's: loaded (closed, in the file's frame, scaled)
   CouplingModel coupling = CouplingModel::bullet;
-  std::vector<double> size;
-  std::shared_ptr<const TriangleMesh> mesh;  // shape mesh (3D): closed, in the file's frame, scaled
   double density = 0, mass = 0;  // one of them > 0
   Vec3 position, velocity, angular_velocity;
   Quaternion orientation;

@@ -15,7 +15,7 @@ namespace flotsam {
 template <int Dim>
 RigidBodyInput rigid_body_input(const BodySpec& b) {
   RigidBodyInput in;
-  in.name = b.name, in.shape_name = b.shape, in.coupling = b.coupling, in.size = b.size, in.mesh = b.mesh;
+  in.name = b.name, in.shape = b.shape, in.coupling = b.coupling;
   in.density = b.density, in.mass = b.mass, in.friction = b.friction, in.restitution = b.restitution;
   in.position = in.velocity = Vec3::Zero();
   for (int d = 0; d < Dim; ++d) in.position[d] = b.position[d], in.velocity[d] = b.velocity[d];
@@ -44,7 +44,7 @@ RigidBodyInput rigid_body_input(const BodySpec& b) {
 // body and one carrying a structure keep the strongly coupled shell, as `bullet-shell` asks for any body.
 bool solved_in_projection(const Scene& s, const BodySpec& b) {
   if (b.coupling == CouplingModel::koshizuka_oka) return true;
-  return b.coupling == CouplingModel::bullet && s.fluid.model == FluidModel::isph && b.shape != "container" && b.joint.kind == JointKind::none &&
+  return b.coupling == CouplingModel::bullet && s.fluid.model == FluidModel::isph && !holds_water(b.shape) && b.joint.kind == JointKind::none &&
          b.structure.mass == 0;
 }
 

@@ -39,7 +39,7 @@ std::string scene_files(const Scene& s) {
   std::vector<std::pair<std::string, std::string>> files;
   for (const auto* list : {&s.bodies, &s.obstacles})
     for (const auto& b : *list)
-      if (!b.mesh_path.empty()) files.emplace_back(fmt::format("{} '{}' shape mesh", list == &s.bodies ? "body" : "obstacle", b.name), b.mesh_path);
+      if (const auto* mesh = std::get_if<MeshSpec>(&b.shape)) files.emplace_back(fmt::format("{} '{}' shape mesh", list == &s.bodies ? "body" : "obstacle", b.name), mesh->path);
   if (!s.tank.motion.file_path.empty()) files.emplace_back("tank.motion.file", s.tank.motion.file_path);
   for (const auto& v : s.validation)
     if (!v.file_path.empty()) files.emplace_back(fmt::format("validation '{}' reference", v.name), v.file_path);

@@ -9,7 +9,8 @@
 #include <string>
 
 #include "body_inputs.hpp"
-#include "shape.hpp"
+#include "shape_spec.hpp"
+#include "triangle_mesh.hpp"
 #include "tank.hpp"
 
 namespace flotsam {
@@ -28,12 +29,12 @@ constexpr double program_bytes = 40e6;  // the program and its libraries, no par
 template <int Dim>
 double body_particles(const Scene& s, const BodySpec& b, double dx, double support) {
   Eigen::Matrix<double, Dim, 1> half;
-  if (b.mesh) {
+  if (const auto* mesh = std::get_if<MeshSpec>(&b.shape)) {
     Eigen::Vector3d lo, hi;
-    b.mesh->bounds(lo, hi);
+    mesh->mesh->bounds(lo, hi);
     for (int d = 0; d < Dim; ++d) half[d] = 0.5 * (hi[d] - lo[d]);
   } else {
-    half = BodyShape<Dim>::from_scene(b.shape, b.size).bounding_half();
+    half = make_shape<Dim>(b.shape)->bounding_half();
   }
   double outer = 1, inner = 1;
   for (int d = 0; d < Dim; ++d) {
@@ -81,9 +82,10 @@ RunSize estimate_run_size(const Scene& s) {
   for (const auto& w : s.water) {
     if (!w.container.empty()) {  // the cavity up to its depth
       const auto b = std::find_if(s.bodies.begin(), s.bodies.end(), [&](const BodySpec& x) { return x.name == w.container; });
-      if (b == s.bodies.end()) continue;
+      const auto* box = b == s.bodies.end() ? nullptr : std::get_if<ContainerSpec>(&b->shape);
+      if (!box) continue;
       double n = w.depth / dx;
-      for (int d = 0; d + 1 < dim; ++d) n *= b->size[d] / dx;
+      for (int d = 0; d + 1 < dim; ++d) n *= box->inner[d] / dx;
       r.water += std::floor(n);
       continue;
     }

@@ -20,7 +20,6 @@
 #include "checked_yaml.hpp"
 #include "cubic_spline.hpp"
 #include "expression.hpp"
-#include "triangle_mesh.hpp"
 
 namespace flotsam {
 
@@ -191,6 +190,64 @@ std::string group_name(Map& m, const std::string& group, const Entries& earlier)
   return name;
 }
 
+// A mesh shape's file, relative to the scene file: read, checked closed, its overlapping shells warned of.
+MeshSpec read_mesh(const Context& c, Map& mm, const std::string& sp, Scene& s) {
+  MeshSpec mesh;
+  if (!mm.has("file")) mm.missing("file", "the mesh file, .stl (binary or ASCII) or .obj, relative to the scene file");
+  mesh.file = text(mm, "file", "");
+  mesh.scale = number(mm, "scale", "the factor from the file's units to metres", positive, 1.0);
+  mm.finish();
+  std::filesystem::path where(mesh.file);
+  if (where.is_relative()) where = std::filesystem::path(c.file).parent_path() / where;
+  mesh.path = where.lexically_normal().string();
+  try {
+    if (const auto at = mesh.load())
+      s.warnings.push_back(fmt::format(
+          "{}: {}.file: {}: two of the mesh's closed shells overlap (near [{:.4g}, {:.4g}, {:.4g}] m in the file's "
+          "frame): its volume, and the mass and inertia taken from it, count their common part twice; join the "
+          "shells into one closed surface",
+          location(c, mm.node()["file"], sp + ".file"), sp, mesh.path, at->x(), at->y(), at->z()));
+  } catch (const std::runtime_error& e) {
+    fail(c, mm.node()["file"], sp + ".file", e.what());
+  }
+  return mesh;
+}
+
+// The spec of a shape of the given kind (sp: the path of its size, e.g. "bodies[2].shape.box").
+ShapeSpec read_shape_spec(const Context& c, Map& sm, const std::string& kind, const std::string& sp, Scene& s) {
+  const int dim = s.dimension;
+  if (kind == "box" || kind == "rectangle") return BoxSpec{vector(sm, kind, dim, "the full lengths along the body's axes (m)")};
+  if (kind == "sphere" || kind == "circle") return SphereSpec{number(sm, kind, "the radius (m)", positive)};
+  if (kind == "container") {
+    Map cm(c, sm[kind], sp);
+    ContainerSpec box{vector(cm, "inner", dim, "the inner lengths along the body's axes, the last the walls' height (m)"),
+                      number(cm, "wall", "the thickness of the floor and the walls (m)", positive)};
+    cm.finish();
+    return box;
+  }
+  if (kind == "mesh") {
+    Map mm(c, sm[kind], sp);
+    return read_mesh(c, mm, sp, s);
+  }
+  Map cyl(c, sm[kind], sp);
+  CylinderSpec cylinder{number(cyl, "radius", "the radius (m)", positive),
+                        number(cyl, "length", "the length along the body's z axis (m)", positive)};
+  cyl.finish();
+  return cylinder;
+}
+
+// A container's walls are a body's particles: a whole number of spacings thick, and thick enough that
+// the water inside sees a full kernel support of them.
+void require_whole_wall(const Context& c, Map& sm, const std::string& sp, const Scene& s, const ContainerSpec& box) {
+  const double t = box.wall, layers = t / s.fluid.spacing;
+  const double support = 2 * s.fluid.smoothing_ratio * s.fluid.spacing;
+  if (std::abs(layers - std::round(layers)) > 1e-6 || t < support - 1e-9 * t)
+    fail(c, sm.node()["container"]["wall"], sp + ".wall",
+         fmt::format("the wall is {} m thick: give a whole number of spacings ({} m) of at least the kernel's "
+                     "support ({} m), so that the water inside meets a full wall",
+                     t, s.fluid.spacing, support));
+}
+
 // The `shape` of a body or an obstacle (p: its path, e.g. "bodies[2]"): its kind and size, a mesh read and
 // checked, and no thinner than two particle spacings.
 void read_shape(const Context& c, Map& m, const std::string& p, Scene& s, BodySpec& b) {
@@ -204,71 +261,22 @@ void read_shape(const Context& c, Map& m, const std::string& p, Scene& s, BodySp
     fail(c, shape, p + ".shape", fmt::format("expected one of {} with its size, e.g. {}", fmt::join(kinds, ", "),
                                              dim == 2 ? "{rectangle: [0.1, 0.05]}" : "{box: [0.1, 0.1, 0.05]}"));
   Map sm(c, shape, p + ".shape");
-  b.shape = shape.begin()->first.as<std::string>();
-  if (std::find(kinds.begin(), kinds.end(), b.shape) == kinds.end()) {
+  const std::string kind = shape.begin()->first.as<std::string>();
+  if (std::find(kinds.begin(), kinds.end(), kind) == kinds.end()) {
     for (const auto& k : kinds) sm[k];
     sm.finish();  // reports the unknown kind with the ones a scene of this dimension has
   }
-  const std::string sp = p + ".shape." + b.shape;
-  if (b.shape == "box" || b.shape == "rectangle") {
-    b.size = vector(sm, b.shape, dim, "the full lengths along the body's axes (m)");
-  } else if (b.shape == "sphere" || b.shape == "circle") {
-    b.size = {number(sm, b.shape, "the radius (m)", positive)};
-  } else if (b.shape == "container") {
-    Map cm(c, sm[b.shape], sp);
-    b.size = vector(cm, "inner", dim, "the inner lengths along the body's axes, the last the walls' height (m)");
-    b.size.push_back(number(cm, "wall", "the thickness of the floor and the walls (m)", positive));
-    cm.finish();
-  } else if (b.shape == "mesh") {
-    Map mm(c, sm[b.shape], sp);
-    if (!mm.has("file")) mm.missing("file", "the mesh file, .stl (binary or ASCII) or .obj, relative to the scene file");
-    b.mesh_file = text(mm, "file", "");
-    b.mesh_scale = number(mm, "scale", "the factor from the file's units to metres", positive, 1.0);
-    mm.finish();
-    std::filesystem::path where(b.mesh_file);
-    if (where.is_relative()) where = std::filesystem::path(c.file).parent_path() / where;
-    b.mesh_path = where.lexically_normal().string();
-    try {
-      TriangleMesh mesh = TriangleMesh::read(b.mesh_path, b.mesh_scale);
-      mesh.check_closed(b.mesh_path);
-      if (Eigen::Vector3d at; mesh.overlapping_shells(at))
-        s.warnings.push_back(fmt::format(
-            "{}: {}.file: {}: two of the mesh's closed shells overlap (near [{:.4g}, {:.4g}, {:.4g}] m in the file's "
-            "frame): its volume, and the mass and inertia taken from it, count their common part twice; join the "
-            "shells into one closed surface",
-            location(c, sm[b.shape]["file"], sp + ".file"), sp, b.mesh_path, at.x(), at.y(), at.z()));
-      b.mesh = std::make_shared<const TriangleMesh>(std::move(mesh));
-    } catch (const MeshError& e) {
-      fail(c, sm[b.shape]["file"], sp + ".file", e.what());
-    }
-    Eigen::Vector3d lo, hi;
-    b.mesh->bounds(lo, hi);
-    b.size = {hi.x() - lo.x(), hi.y() - lo.y(), hi.z() - lo.z()};  // its extent, for the thinness check
-  } else {
-    Map cyl(c, sm[b.shape], sp);
-    b.size = {number(cyl, "radius", "the radius (m)", positive), number(cyl, "length", "the length along the body's z axis (m)", positive)};
-    cyl.finish();
-  }
+  const std::string sp = p + ".shape." + kind;
+  b.shape = read_shape_spec(c, sm, kind, sp, s);
   sm.finish();
-  for (double l : b.size)
+  const auto* box = std::get_if<BoxSpec>(&b.shape);
+  const auto* container = std::get_if<ContainerSpec>(&b.shape);
+  for (double l : box ? box->lengths : container ? container->inner : std::vector<double>{thinnest(b.shape)})
     if (l <= 0) fail(c, shape, sp, "expected positive lengths (m)");
-  const double thinnest = (b.shape == "sphere" || b.shape == "circle" || b.shape == "cylinder")
-                              ? std::min(2 * b.size[0], b.shape == "cylinder" ? b.size[1] : 2 * b.size[0])
-                              : *std::min_element(b.size.begin(), b.size.end());
-  if (b.shape == "container") {
-    // its walls are a body's particles: a whole number of spacings thick, and thick enough that the
-    // water inside sees a full kernel support of them
-    const double t = b.size.back(), layers = t / s.fluid.spacing;
-    const double support = 2 * s.fluid.smoothing_ratio * s.fluid.spacing;
-    if (std::abs(layers - std::round(layers)) > 1e-6 || t < support - 1e-9 * t)
-      fail(c, sm[b.shape]["wall"], sp + ".wall",
-           fmt::format("the wall is {} m thick: give a whole number of spacings ({} m) of at least the kernel's "
-                       "support ({} m), so that the water inside meets a full wall",
-                       t, s.fluid.spacing, support));
-  }
-  if (thinnest < 2 * s.fluid.spacing)
+  if (container) require_whole_wall(c, sm, sp, s, *container);
+  if (thinnest(b.shape) < 2 * s.fluid.spacing)
     fail(c, shape, sp, fmt::format("the body is {} m thin, less than two particle spacings ({} m): refine fluid.spacing "
-                                   "or thicken the body", thinnest, 2 * s.fluid.spacing));
+                                   "or thicken the body", thinnest(b.shape), 2 * s.fluid.spacing));
 }
 
 // A reference table (CSV) of a validation entry: lines starting with '#' skipped, then a header of column
@@ -582,10 +590,9 @@ void check_overlap_names(const Context& c, const YAML::Node& top, const Scene& s
 // A body's or an obstacle's position must lie in the tank; a mesh's places the file's origin, and its
 // centroid is what must lie there.
 void require_shape_in_tank(const Context& c, Map& m, const std::string& p, const Scene& s, const BodySpec& b) {
-  if (b.mesh) {
+  if (const auto* mesh = std::get_if<MeshSpec>(&b.shape)) {
     const Eigen::Quaterniond q(b.orientation[0], b.orientation[1], b.orientation[2], b.orientation[3]);
-    const Eigen::Vector3d centroid = Eigen::Vector3d(b.position[0], b.position[1], b.position[2]) +
-                                     q * b.mesh->mass_properties().centroid;
+    const Eigen::Vector3d centroid = Eigen::Vector3d(b.position[0], b.position[1], b.position[2]) + q * mesh->centroid();
     require_in_tank(c, m.node()["position"], p + ".position", {centroid.x(), centroid.y(), centroid.z()}, s);
   } else {
     require_in_tank(c, m.node()["position"], p + ".position", b.position, s);
@@ -815,7 +822,7 @@ void read_structure(const Context& c, Map& m, const std::string& p, int dim, Bod
            "in 3D the structure's centre of mass must lie on one of the shape's axes (two of its components 0), so "
            "that they stay the body's principal axes");
     st.finish();
-    if (b.shape == "mesh")
+    if (std::holds_alternative<MeshSpec>(b.shape))
       fail(c, m.node()["structure"], p + ".structure", "a mesh body carries no structure: make it part of the mesh");
   } else {
     m["structure"];
@@ -856,8 +863,8 @@ BodySpec read_body(const Context& c, const Map& top, Map& m, const std::string& 
   read_structure(c, m, p, dim, b);
   b.held_until = number(m, "held_until", "the time a stop holds the body where it starts (s)", non_negative, 0.0);
   b.overlaps = read_overlaps(c, m, p);
-  const bool shape_centre = b.shape == "container" || b.structure.mass > 0;
-  b.position = vector(m, "position", dim, b.shape == "mesh" ? "the position of the mesh file's origin (m)"
+  const bool shape_centre = holds_water(b.shape) || b.structure.mass > 0;
+  b.position = vector(m, "position", dim, std::holds_alternative<MeshSpec>(b.shape) ? "the position of the mesh file's origin (m)"
                                           : shape_centre ? "the position of the shape's centre (a container's: the middle of its inner floor) (m)"
                                                          : "the position of the centre of mass (m)");
   b.velocity = vector(m, "velocity", dim, "the initial velocity (m/s)", std::vector<double>(dim, 0.0));
@@ -921,9 +928,9 @@ void read_obstacles(const Context& c, Map& top, Scene& s) {
         if (other.name == b.name)
           fail(c, m.node()["name"], p + ".name", "the name '" + b.name + "' is a body's too: probes name either");
       read_shape(c, m, p, s, b);
-      if (b.shape == "container")
+      if (holds_water(b.shape))
         fail(c, m.node()["shape"], p + ".shape", "a container is a body that carries water; an obstacle is solid (a box, a cylinder, a mesh)");
-      b.position = vector(m, "position", dim, b.shape == "mesh" ? "the position of the mesh file's origin (m)" : "the position of the shape's centre (m)");
+      b.position = vector(m, "position", dim, std::holds_alternative<MeshSpec>(b.shape) ? "the position of the mesh file's origin (m)" : "the position of the shape's centre (m)");
       b.orientation = read_orientation(c, m, p, dim);
       b.velocity.assign(dim, 0.0);
       b.angular_velocity = {0, 0, 0};
@@ -957,11 +964,11 @@ void check_containers(const Context& c, Map& top, Scene& s) {
     const std::string p = fmt::format("water[{}].container.body", i);
     const auto body = std::find_if(s.bodies.begin(), s.bodies.end(), [&](const BodySpec& b) { return b.name == w.container; });
     if (body == s.bodies.end()) fail(c, at, p, fmt::format("no body is named '{}'", w.container));
-    if (body->shape != "container")
-      fail(c, at, p, fmt::format("body '{}' is a {}, not a container", w.container, body->shape));
-    if (w.depth > body->size[dim - 1])
+    const auto* box = std::get_if<ContainerSpec>(&body->shape);
+    if (!box) fail(c, at, p, fmt::format("body '{}' is a {}, not a container", w.container, shape_name(body->shape, dim)));
+    if (w.depth > box->inner[dim - 1])
       fail(c, water[i]["container"]["depth"], fmt::format("water[{}].container.depth", i),
-           fmt::format("{} m of water is more than container '{}' holds ({} m high)", w.depth, w.container, body->size[dim - 1]));
+           fmt::format("{} m of water is more than container '{}' holds ({} m high)", w.depth, w.container, box->inner[dim - 1]));
     if (w.depth < s.fluid.spacing)
       fail(c, water[i]["container"]["depth"], fmt::format("water[{}].container.depth", i),
            fmt::format("{} m of water is less than one particle spacing ({} m)", w.depth, s.fluid.spacing));
@@ -981,7 +988,8 @@ void default_sound_speed(const Context& c, Map& top, Scene& s) {
     for (const auto& b : s.water) {
       if (!b.container.empty()) {
         for (const auto& body : s.bodies)
-          if (body.name == b.container) container_height = std::max(container_height, body.size[dim - 1]);
+          if (const auto* box = std::get_if<ContainerSpec>(&body.shape); box && body.name == b.container)
+            container_height = std::max(container_height, box->inner[dim - 1]);
         continue;
       }
       double a = 0, z = 0;  // the box's extent along -g
@@ -1242,22 +1250,24 @@ void emit_list(YAML::Emitter& e, const std::vector<double>& v) {
 }
 
 // A body's or an obstacle's shape, as the loader reads it.
-void emit_shape(YAML::Emitter& e, const BodySpec& b) {
-    e << YAML::Key << "shape" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << b.shape << YAML::Value;
-    if (b.shape == "box" || b.shape == "rectangle") emit_list(e, b.size);
-    else if (b.shape == "mesh")
-      e << YAML::BeginMap << YAML::Key << "file" << YAML::Value << b.mesh_file << YAML::Key << "scale" << YAML::Value
-        << b.mesh_scale << YAML::EndMap;
-    else if (b.shape == "cylinder")
-      e << YAML::BeginMap << YAML::Key << "radius" << YAML::Value << b.size[0] << YAML::Key << "length" << YAML::Value
-        << b.size[1] << YAML::EndMap;
-    else if (b.shape == "container") {
-      e << YAML::BeginMap << YAML::Key << "inner" << YAML::Value;
-      emit_list(e, std::vector<double>(b.size.begin(), b.size.end() - 1));
-      e << YAML::Key << "wall" << YAML::Value << b.size.back() << YAML::EndMap;
-    } else e << b.size[0];
-    e << YAML::EndMap;
+void emit_shape(YAML::Emitter& e, const BodySpec& b, int dim) {
+  e << YAML::Key << "shape" << YAML::Value << YAML::Flow << YAML::BeginMap << YAML::Key << shape_name(b.shape, dim)
+    << YAML::Value;
+  if (const auto* box = std::get_if<BoxSpec>(&b.shape)) emit_list(e, box->lengths);
+  if (const auto* ball = std::get_if<SphereSpec>(&b.shape)) e << ball->radius;
+  if (const auto* cyl = std::get_if<CylinderSpec>(&b.shape))
+    e << YAML::BeginMap << YAML::Key << "radius" << YAML::Value << cyl->radius << YAML::Key << "length" << YAML::Value
+      << cyl->length << YAML::EndMap;
+  if (const auto* box = std::get_if<ContainerSpec>(&b.shape)) {
+    e << YAML::BeginMap << YAML::Key << "inner" << YAML::Value;
+    emit_list(e, box->inner);
+    e << YAML::Key << "wall" << YAML::Value << box->wall << YAML::EndMap;
   }
+  if (const auto* mesh = std::get_if<MeshSpec>(&b.shape))
+    e << YAML::BeginMap << YAML::Key << "file" << YAML::Value << mesh->file << YAML::Key << "scale" << YAML::Value
+      << mesh->scale << YAML::EndMap;
+  e << YAML::EndMap;
+}
 
 // An orientation: an angle about z in 2D, a quaternion (w, x, y, z) in 3D.
 void emit_orientation(YAML::Emitter& e, const Scene& s, const BodySpec& b) {
@@ -1364,7 +1374,7 @@ void emit_bodies(YAML::Emitter& e, const Scene& s) {
     e << YAML::Key << "bodies" << YAML::Value << YAML::BeginSeq;
     for (const auto& b : s.bodies) {
       e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << b.name;
-      emit_shape(e, b);
+      emit_shape(e, b, s.dimension);
       if (b.density > 0) e << YAML::Key << "density" << YAML::Value << b.density;
       else e << YAML::Key << "mass" << YAML::Value << b.mass;
       if (b.structure.mass > 0) {
@@ -1416,7 +1426,7 @@ void emit_obstacles(YAML::Emitter& e, const Scene& s) {
     e << YAML::Key << "obstacles" << YAML::Value << YAML::BeginSeq;
     for (const auto& b : s.obstacles) {
       e << YAML::BeginMap << YAML::Key << "name" << YAML::Value << b.name;
-      emit_shape(e, b);
+      emit_shape(e, b, s.dimension);
       e << YAML::Key << "position" << YAML::Value;
       emit_list(e, b.position);
       emit_orientation(e, s, b);

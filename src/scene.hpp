@@ -11,10 +11,9 @@
 
 #include "coupling_model.hpp"
 #include "scene_error.hpp"
+#include "shape_spec.hpp"
 
 namespace flotsam {
-
-struct TriangleMesh;
 
 // A value a scene key chooses among, with its name in scene files. The loader reads the name and
 // to_yaml writes it by these tables, so that the engine sees the value, never the name.
@@ -127,19 +126,11 @@ struct DampingZoneSpec {
   double rate = 0;
 };
 
-// A rigid body. Shapes: box (3 full lengths), sphere (radius), cylinder (radius, length along the body's
-// z axis) in 3D; rectangle (2 full lengths), circle (radius) in 2D; container (inner lengths, the last
-// its height, then the wall thickness; open along the last axis) in both.
+// A rigid body (or an obstacle, which uses the same fields less its mass and motion).
 struct BodySpec {
-  std::string name, shape;
+  std::string name;
+  ShapeSpec shape;  // bodies/shapes/shape_spec.hpp; a mesh's file read and checked by the loader
   CouplingModel coupling = CouplingModel::bullet;
-  std::vector<double> size;  // box/rectangle: lengths; sphere/circle: {radius}; cylinder: {radius, length};
-                             // container: inner lengths, then the wall thickness
-  // mesh (3D): the file as the scene gave it, where it was found, its scale, and the checked triangles
-  // (file frame, scaled). `position` and `orientation` place the file's origin and axes.
-  std::string mesh_file, mesh_path;
-  double mesh_scale = 1;
-  std::shared_ptr<const TriangleMesh> mesh;
   double density = 0, mass = 0;  // one of them is given; the other is derived from the shape's volume
   // position: of the centre of mass, or of the shape's centre when a structure moves that (a container's:
   // the middle of its inner floor), or of a mesh file's origin

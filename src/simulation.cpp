@@ -231,7 +231,7 @@ void Simulation<Dim>::build_isph() {
   par.shifting = scene.fluid.shifting;
   par.smagorinsky = scene.fluid.turbulence == Turbulence::smagorinsky ? scene.fluid.smagorinsky_constant : 0.0;
   par.body_reactions = bodies_ && bodies_->has_bullet();
-  for (const auto& b : scene.bodies) par.walled_bodies.push_back(b.shape == "container");
+  for (const auto& b : scene.bodies) par.walled_bodies.push_back(holds_water(b.shape));
   par.walled_bodies.resize(scene.bodies.size() + scene.obstacles.size(), 1);  // obstacles are walls
   if (bodies_)
     for (const auto& b : bodies_->bodies())
@@ -546,15 +546,7 @@ void Simulation<Dim>::declare_output(Output& out) const {
   out.declare_validation(validation_.declared());
   if (isph_ && bodies_ && bodies_->any_strong()) out.declare_coupling();
   if (!bodies_) return;
-  const auto describe = [](const BodySpec& spec) {
-    std::string shape = spec.shape + ": [";
-    for (std::size_t i = 0; i < spec.size.size(); ++i) shape += fmt::format("{}{}", i ? ", " : "", spec.size[i]);
-    shape += spec.shape == "cylinder" ? "] (radius, length)" : spec.shape == "sphere" || spec.shape == "circle" ? "] (radius)" : "]";
-    if (spec.mesh)
-      shape = fmt::format("mesh: {} (scale {}; {} triangles, extent [{}, {}, {}] m)", spec.mesh_file, spec.mesh_scale,
-                          spec.mesh->triangles.size(), spec.size[0], spec.size[1], spec.size[2]);
-    return shape;
-  };
+  const auto describe = [](const BodySpec& spec) { return flotsam::describe(spec.shape, Dim); };
   std::vector<std::pair<std::string, std::string>> obstacles;
   for (const auto& o : scene_.obstacles) obstacles.emplace_back(o.name, describe(o));
   out.declare_obstacles(obstacles, static_cast<int>(scene_.bodies.size()));

@@ -136,6 +136,7 @@ TEST_CASE("water stands level in a tilted container", "[absorber][bodies]") {
   Simulation<2> sim(s);
   const auto& p = sim.particles();
   const auto& b = sim.bodies()->bodies()[0];
+  const Vec<2> cavity = dynamic_cast<const ContainerShape<2>&>(*b.shape.shape).inner_half();
   std::size_t water = 0;
   double lo = 1e9, hi = -1e9, top_row = -1e9;
   const Eigen::Quaterniond to_body = b.state.orientation.conjugate();
@@ -144,7 +145,7 @@ TEST_CASE("water stands level in a tilted container", "[absorber][bodies]") {
     ++water;
     const Vec3 q = to_body * (Vec3(p.position[i].x(), p.position[i].y(), 0) - b.state.position);
     const Vec<2> shape = Vec<2>(q.x(), q.y()) + b.shape.centre_of_mass;  // the container's own frame
-    lo = std::min(lo, std::abs(shape.x()) - b.shape.half.x());
+    lo = std::min(lo, std::abs(shape.x()) - cavity.x());
     hi = std::max(hi, p.position[i].y());
     top_row = std::max(top_row, -shape.y());
   }
@@ -154,7 +155,7 @@ TEST_CASE("water stands level in a tilted container", "[absorber][bodies]") {
   CHECK(top_row < -0.0011 + 1e-9);  // and above the floor
   // the surface is level: the highest particle is within a spacing of the level that holds that much
   // water (a wedge in the corner: its height d with d^2 / (2 sin cos) = the water's area)
-  const Vec3 corner = b.state.position + b.state.orientation * Vec3(b.shape.half.x() - b.shape.centre_of_mass.x(), -b.shape.centre_of_mass.y(), 0);
+  const Vec3 corner = b.state.position + b.state.orientation * Vec3(cavity.x() - b.shape.centre_of_mass.x(), -b.shape.centre_of_mass.y(), 0);
   const double area = expected * 0.0022 * 0.0022, a = 0.27925268;
   CHECK(hi == Approx(corner.y() + std::sqrt(2 * area * std::sin(a) * std::cos(a))).margin(0.0022));
 }

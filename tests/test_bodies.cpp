@@ -13,7 +13,8 @@
 #include "bullet_world.hpp"
 #include "scene.hpp"
 #include "scene_error.hpp"
-#include "shape.hpp"
+#include "body_shape.hpp"
+#include "shape_spec.hpp"
 #include "rigid_body_cases.hpp"
 #include "simulation.hpp"
 
@@ -26,7 +27,7 @@ double angle_about_z(const Quaternion& q) { return 2 * std::atan2(q.z(), q.w());
 
 TEST_CASE("body shapes: volume, inertia from Bullet, signed distance", "[bodies]") {
   constexpr double pi = std::numbers::pi;
-  const auto box = BodyShape<3>::from_scene("box", {0.2, 0.1, 0.4});
+  const auto box = BodyShape<3>{make_shape<3>(BoxSpec{{0.2, 0.1, 0.4}})};
   CHECK(box.volume(1) == Approx(0.008));
   const auto I = BulletWorld::local_inertia(*box.bullet_shape(1, 0.001), 2.0);
   CHECK(I[0] == Approx(2.0 * (0.1 * 0.1 + 0.4 * 0.4) / 12));
@@ -36,20 +37,20 @@ TEST_CASE("body shapes: volume, inertia from Bullet, signed distance", "[bodies]
   CHECK(n.isApprox(Vec<3>(0, 0, 1)));
   CHECK(box.signed_distance(Vec<3>(0.13, 0.09, 0)) == Approx(std::hypot(0.03, 0.04)));
 
-  const auto circle = BodyShape<2>::from_scene("circle", {0.05});
+  const auto circle = BodyShape<2>{make_shape<2>(SphereSpec{0.05})};
   CHECK(circle.volume(0.5) == Approx(pi * 0.0025 * 0.5));
   const auto Ic = BulletWorld::local_inertia(*circle.bullet_shape(1, 0.001), 3.0);
   CHECK(Ic[2] == Approx(3.0 * 0.0025 / 2));  // a disc about its axis
-  const auto cyl = BodyShape<3>::from_scene("cylinder", {0.1, 0.6});
+  const auto cyl = BodyShape<3>{make_shape<3>(CylinderSpec{0.1, 0.6})};
   CHECK(cyl.volume(1) == Approx(pi * 0.01 * 0.6));
   CHECK(cyl.signed_distance(Vec<3>(0.05, 0, 0.2)) == Approx(-0.05));
   CHECK(cyl.signed_distance(Vec<3>(0, 0, 0.31)) == Approx(0.01));
-  const auto sphere = BodyShape<3>::from_scene("sphere", {0.1});
+  const auto sphere = BodyShape<3>{make_shape<3>(SphereSpec{0.1})};
   CHECK(sphere.volume(1) == Approx(4.0 / 3.0 * pi * 0.001));
 }
 
 TEST_CASE("body particles fill the support below the surface, on the fluid's spacing", "[bodies]") {
-  const auto rect = BodyShape<2>::from_scene("rectangle", {0.2, 0.1});
+  const auto rect = BodyShape<2>{make_shape<2>(BoxSpec{{0.2, 0.1}})};
   std::vector<Vec<2>> points, normals;
   sample_body(rect, 0.01, 0.026, points, normals);
   // a 20 x 10 lattice, of which the 14 x 4 core lies deeper than 0.026 below every face
@@ -443,7 +444,7 @@ TEST_CASE("an impact of surface water moves the body but is left out of its next
   // Bullet takes both, but the next solve's first trial is the loads it is expected to keep, the impact
   // not among them (Isph::advance gives it once).
   RigidBodyInput in;
-  in.name = "box", in.shape_name = "box", in.coupling = CouplingModel::bullet, in.size = {0.2, 0.1};
+  in.name = "box", in.shape = BoxSpec{{0.2, 0.1}}, in.coupling = CouplingModel::bullet;
   in.density = 500, in.position = Vec3(1, 1, 0), in.velocity = in.angular_velocity = Vec3::Zero();
   in.orientation = Quaternion::Identity();
   const Vec<2> g(0, -9.81);
@@ -484,7 +485,7 @@ TEST_CASE("water found past a body's first particles is put back to their depth,
   // face), one 3 mm inside (the pressure still holds it) and one dx/2 outside, where water at rest
   // stands. Only the first is moved, back to the first particles' depth (dx/2 under the face).
   RigidBodyInput in;
-  in.name = "box", in.shape_name = "box", in.coupling = CouplingModel::bullet, in.size = {0.1, 0.1};
+  in.name = "box", in.shape = BoxSpec{{0.1, 0.1}}, in.coupling = CouplingModel::bullet;
   in.density = 500, in.position = Vec3(0.5, 0.5, 0), in.velocity = Vec3(0.5, 0, 0), in.angular_velocity = Vec3(0, 0, 2);
   in.orientation = Quaternion(Eigen::AngleAxisd(0.3, Vec3::UnitZ()));
   const double dx = 0.01;
