@@ -217,7 +217,7 @@ int run(const Scene& scene, const std::string& out_path, const RunCommand& comma
   }
   print_plan(sim);
   RunAttributes attr{FLOTSAM_VERSION, to_yaml(scene), name(scene.fluid.model), Dim, scene.fluid.density,
-                     scene.fluid.spacing, sim.smoothing_length(), scene.gravity};
+                     scene.fluid.spacing, sim.smoothing_length(), scene.gravity, scene.fluid.model == FluidModel::isph};
   Output out(out_path, attr, scene.output.fields, resuming);
   sim.declare_output(out);
   if (resuming) {

@@ -85,7 +85,7 @@ struct Output::Impl {
   H5::H5File file;
   bool writing = false;  // SWMR writing started: no new objects
   H5::DataSet frame_time, frame_offset, frame_count;
-  std::vector<std::pair<std::string, H5::DataSet>> frame_fields;  // the scene's output.fields, in order
+  std::vector<std::pair<OutputField, H5::DataSet>> frame_fields;  // the scene's output.fields, in order
   H5::DataSet frame_body;
   bool has_body = false;
   H5::DataSet stats[stat_count];
@@ -157,8 +157,8 @@ constexpr std::size_t note_length = 512;  // bytes of /validation/<name>/note, a
 const char* validation_series[] = {"time", "value", "reference_time", "reference_value", "run_value"};
 }  // namespace
 
-Output::Output(const std::string& path, const RunAttributes& a, const std::vector<std::string>& fields, bool reopen)
-    : path_(path), dimension_(a.dimension), fields_(fields), pressure_solve_(a.fluid_model != "wcsph") {
+Output::Output(const std::string& path, const RunAttributes& a, const std::vector<OutputField>& fields, bool reopen)
+    : path_(path), dimension_(a.dimension), fields_(fields), pressure_solve_(a.pressure_solve) {
   H5::Exception::dontPrint();
   try {
     impl_ = std::make_unique<Impl>(path, reopen);
@@ -188,12 +188,13 @@ Output::Output(const std::string& path, const RunAttributes& a, const std::vecto
   impl_->frame_time = growing_dataset(frames, "time", H5::PredType::NATIVE_DOUBLE);
   impl_->frame_offset = growing_dataset(frames, "offset", H5::PredType::NATIVE_UINT64);
   impl_->frame_count = growing_dataset(frames, "count", H5::PredType::NATIVE_UINT64);
-  for (const auto& name : fields_) {
+  for (OutputField field : fields_) {
     H5::DataSet ds;
-    if (name == "position" || name == "velocity") ds = growing_table(frames, name.c_str(), dimension_, frame_chunk);
-    else if (name == "kind") ds = growing_dataset(frames, "kind", H5::PredType::NATIVE_UINT8, frame_chunk);
-    else ds = growing_dataset(frames, name.c_str(), H5::PredType::NATIVE_DOUBLE, frame_chunk);
-    impl_->frame_fields.emplace_back(name, ds);
+    const std::string n = name(field);
+    if (field == OutputField::position || field == OutputField::velocity) ds = growing_table(frames, n.c_str(), dimension_, frame_chunk);
+    else if (field == OutputField::kind) ds = growing_dataset(frames, "kind", H5::PredType::NATIVE_UINT8, frame_chunk);
+    else ds = growing_dataset(frames, n.c_str(), H5::PredType::NATIVE_DOUBLE, frame_chunk);
+    impl_->frame_fields.emplace_back(field, ds);
   }
 }
 
@@ -434,12 +435,12 @@ void Output::write_frame_now(double time, const Particles<Dim>& p) {
     for (std::size_t k = 0; k < n; ++k) buffer_[k] = v[by_id_[k]];
     append(ds, buffer_, start, H5::PredType::NATIVE_DOUBLE);
   };
-  for (auto& [name, ds] : impl_->frame_fields) {
-    if (name == "position") vectors(ds, p.position);
-    if (name == "velocity") vectors(ds, p.velocity);
-    if (name == "pressure") scalars(ds, p.pressure);
-    if (name == "density") scalars(ds, p.density);
-    if (name == "kind") {
+  for (auto& [field, ds] : impl_->frame_fields) {
+    if (field == OutputField::position) vectors(ds, p.position);
+    if (field == OutputField::velocity) vectors(ds, p.velocity);
+    if (field == OutputField::pressure) scalars(ds, p.pressure);
+    if (field == OutputField::density) scalars(ds, p.density);
+    if (field == OutputField::kind) {
       std::vector<std::uint8_t> k(n);
       for (std::size_t i = 0; i < n; ++i) k[i] = static_cast<std::uint8_t>(p.kind[by_id_[i]]);
       append(ds, k, start, H5::PredType::NATIVE_UINT8);
@@ -637,10 +638,11 @@ void Output::write_xdmf() const {
       x << fmt::format("<Topology TopologyType=\"Polyvertex\" NumberOfElements=\"{}\"/>\n", n);
       x << fmt::format("<Geometry GeometryType=\"{}\">{}</Geometry>\n", dimension_ == 2 ? "XY" : "XYZ",
                        slab("position", first, n, dimension_, "Float", 8));
-      for (const auto& name : fields_) {
-        if (name == "position") continue;
-        const bool vec = name == "velocity";
-        const bool kind = name == "kind";
+      for (OutputField field : fields_) {
+        if (field == OutputField::position) continue;
+        const std::string name = flotsam::name(field);
+        const bool vec = field == OutputField::velocity;
+        const bool kind = field == OutputField::kind;
         x << fmt::format("<Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Node\">{}</Attribute>\n", name,
                          vec ? "Vector" : "Scalar", slab(name, first, n, vec ? dimension_ : 1, kind ? "UChar" : "Float", kind ? 1 : 8));
       }

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "output_field.hpp"
 #include "particles.hpp"
 
 namespace flotsam {
@@ -32,13 +33,14 @@ struct RunAttributes {
   int dimension;
   double water_density, spacing, smoothing_length;
   std::vector<double> gravity;
+  bool pressure_solve = true;  // ISPH: the statistics' pressure-solve columns are written
 };
 
 class Output {
  public:
   // reopen: a run resumed from its checkpoint goes on in its file; the declare_* calls then open what
   // they would make, and resume() cuts the file back to the checkpoint's rows.
-  Output(const std::string& path, const RunAttributes& attributes, const std::vector<std::string>& fields,
+  Output(const std::string& path, const RunAttributes& attributes, const std::vector<OutputField>& fields,
          bool reopen = false);
   ~Output();
 
@@ -118,7 +120,7 @@ class Output {
   std::unique_ptr<Impl> impl_;
   std::string path_;
   int dimension_;
-  std::vector<std::string> fields_;
+  std::vector<OutputField> fields_;
   std::vector<double> frame_times_;
   std::vector<std::size_t> frame_sizes_;  // particles per frame
   std::size_t frame_rows_ = 0;            // rows of the frames' datasets, all frames

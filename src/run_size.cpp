@@ -52,7 +52,8 @@ double least_frames(const Scene& s) {
 double least_output_bytes(const Scene& s, double particles, std::size_t bodies) {
   const int dim = s.dimension;
   double per_particle = 0;
-  for (const auto& f : s.output.fields) per_particle += f == "position" || f == "velocity" ? 8.0 * dim : f == "kind" ? 1.0 : 8.0;
+  for (OutputField f : s.output.fields)
+    per_particle += f == OutputField::position || f == OutputField::velocity ? 8.0 * dim : f == OutputField::kind ? 1.0 : 8.0;
   if (bodies > 0 || !s.obstacles.empty()) per_particle += 4;  // the body index
   const double steps = std::floor(s.time.end / s.time.max_dt);
   // a statistics row: the six doubles every model writes; a body: time and its 22 columns; a probe: time

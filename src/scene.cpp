@@ -418,9 +418,10 @@ void read_validation_quantity(const Context& c, Map& m, const std::string& p, co
     v.probe = text(q, "probe", "");
     const Probe& probe = find_probe(c, q, "probe", v.probe, s);
     if (probe.reads_force()) {
-      std::vector<std::string> options = axes;
-      options.push_back("magnitude");
-      v.component = choice(q, "component", options, "magnitude");
+      std::vector<ForceComponent> options{ForceComponent::x, ForceComponent::y};
+      if (s.dimension == 3) options.push_back(ForceComponent::z);
+      options.push_back(ForceComponent::magnitude);
+      v.component = choose_among(q, "component", options, "magnitude");
     } else if (q.has("component")) {
       fail(c, q.node()["component"], q.path("component"),
            fmt::format("the {} probe '{}' reads one value: component is for force and contact probes", name(probe.kind),
@@ -1122,12 +1123,14 @@ void read_health(const Context& c, Map& top, Scene& s) {
 
 // The output file, its interval, fields and checkpoints.
 void read_output(const Context& c, Map& top, Scene& s) {
-  static const std::vector<std::string> fields{"position", "velocity", "pressure", "density", "kind"};
+  std::vector<std::string> fields;
+  for (const auto& f : names(OutputField{})) fields.emplace_back(f.name);
+  std::vector<std::string> chosen = fields;
   if (top.has("output")) {
     Map out(c, top["output"], "output");
     s.output.file = text(out, "file", "");
     s.output.every = number(out, "every", "the output interval (s)", positive, s.time.end / 100);
-    s.output.fields = choices(out, "fields", fields, fields);
+    chosen = choices(out, "fields", fields, fields);
     if (out.has("checkpoint_every")) {
       // simulated seconds, or {wall: seconds} of the wall clock
       if (out["checkpoint_every"].IsMap()) {
@@ -1147,11 +1150,13 @@ void read_output(const Context& c, Map& top, Scene& s) {
   } else {
     top["output"];
     s.output.every = s.time.end / 100;
-    s.output.fields = fields;
   }
   if (s.output.file.empty()) s.output.file = s.name + ".h5";
-  if (std::find(s.output.fields.begin(), s.output.fields.end(), "position") == s.output.fields.end())
-    s.output.fields.insert(s.output.fields.begin(), "position");  // frames are unreadable without it
+  if (std::find(chosen.begin(), chosen.end(), "position") == chosen.end())
+    chosen.insert(chosen.begin(), "position");  // frames are unreadable without it
+  for (const auto& f : chosen)
+    for (const auto& n : names(OutputField{}))
+      if (f == n.name) s.output.fields.push_back(n.value);
 }
 
 Scene parse(const YAML::Node& root, const Context& c) {
@@ -1492,7 +1497,7 @@ void emit_validation(YAML::Emitter& e, const Scene& s) {
         e << YAML::Key << "front" << YAML::Value << axes[v.axis];
       } else if (v.quantity == ValidationQuantity::probe) {
         e << YAML::Key << "probe" << YAML::Value << v.probe;
-        if (!v.component.empty()) e << YAML::Key << "component" << YAML::Value << v.component;
+        if (v.component != ForceComponent::none) e << YAML::Key << "component" << YAML::Value << name(v.component);
       } else if (v.quantity == ValidationQuantity::body) {
         e << YAML::Key << "body" << YAML::Value << v.body << YAML::Key << "value" << YAML::Value << name(v.value);
         if (v.value == BodyValue::position || v.value == BodyValue::velocity) e << YAML::Key << "component" << YAML::Value << axes[v.axis];
@@ -1531,7 +1536,9 @@ void emit_health_and_output(YAML::Emitter& e, const Scene& s) {
   e << YAML::Key << "output" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "file" << YAML::Value << s.output.file;
   e << YAML::Key << "every" << YAML::Value << s.output.every;
-  e << YAML::Key << "fields" << YAML::Value << YAML::Flow << s.output.fields;
+  std::vector<std::string> fields;
+  for (OutputField f : s.output.fields) fields.push_back(name(f));
+  e << YAML::Key << "fields" << YAML::Value << YAML::Flow << fields;
   if (s.output.checkpoint_every > 0) {
     e << YAML::Key << "checkpoint_every" << YAML::Value;
     if (s.output.checkpoint_wall) e << YAML::Flow << YAML::BeginMap << YAML::Key << "wall" << YAML::Value << s.output.checkpoint_every << YAML::EndMap;

@@ -10,18 +10,12 @@
 #include <vector>
 
 #include "coupling_model.hpp"
+#include "named.hpp"
+#include "output_field.hpp"
 #include "scene_error.hpp"
 #include "shape_spec.hpp"
 
 namespace flotsam {
-
-// A value a scene key chooses among, with its name in scene files. The loader reads the name and
-// to_yaml writes it by these tables, so that the engine sees the value, never the name.
-template <class E>
-struct Named {
-  E value;
-  const char* name;
-};
 
 enum class FluidModel { isph, wcsph };
 enum class KernelFunction { cubic_spline, wendland_c2 };
@@ -56,6 +50,7 @@ enum class TableQuantity { translation, rotation };  // what a tank motion's tab
 enum class BodyValue { position, velocity, speed, angle };  // what a validation entry reads of a body
 enum class ErrorMeasure { rms, max };
 enum class ValidationQuantity { front, probe, body, draft };  // what a validation entry compares
+enum class ForceComponent { none, x, y, z, magnitude };         // what a validation entry reads of a force probe
 
 inline constexpr std::array<Named<ProbeKind>, 4> names(ProbeKind) {
   return {{{ProbeKind::pressure, "pressure"}, {ProbeKind::water_level, "water_level"}, {ProbeKind::force, "force"},
@@ -75,6 +70,9 @@ inline constexpr std::array<Named<BodyValue>, 4> names(BodyValue) {
   return {{{BodyValue::position, "position"}, {BodyValue::velocity, "velocity"}, {BodyValue::speed, "speed"},
            {BodyValue::angle, "angle"}}};
 }
+inline constexpr std::array<Named<ForceComponent>, 4> names(ForceComponent) {
+  return {{{ForceComponent::x, "x"}, {ForceComponent::y, "y"}, {ForceComponent::z, "z"}, {ForceComponent::magnitude, "magnitude"}}};
+}
 inline constexpr std::array<Named<ValidationQuantity>, 4> names(ValidationQuantity) {
   return {{{ValidationQuantity::front, "front"}, {ValidationQuantity::probe, "probe"}, {ValidationQuantity::body, "body"},
            {ValidationQuantity::draft, "draft"}}};
@@ -87,14 +85,6 @@ inline constexpr std::array<Named<CouplingModel>, 5> names(CouplingModel) {
   return {{{CouplingModel::bullet, "bullet"}, {CouplingModel::bullet_explicit, "bullet-explicit"},
            {CouplingModel::bullet_shell, "bullet-shell"}, {CouplingModel::koshizuka_oka, "koshizuka-oka"},
            {CouplingModel::obstacle, "obstacle"}}};
-}
-
-// The scene file's name of a chosen value.
-template <class E>
-std::string name(E value) {
-  for (const auto& n : names(value))
-    if (n.value == value) return n.name;
-  throw std::logic_error("a scene value without a name");
 }
 
 // Water at the start: a box (world frame), or the water standing in a container body, `depth` deep were
@@ -168,7 +158,7 @@ struct ValidationSpec {
   ValidationQuantity quantity = ValidationQuantity::front;
   int axis = 0;          // front: the coordinate it reads; body: the component of `value` (x, y, z)
   std::string probe;     // probe: its name
-  std::string component; // probe: a force's x | y | z | magnitude (empty for a scalar probe)
+  ForceComponent component = ForceComponent::none;  // probe: of a force (none for a scalar probe)
   std::string body;      // body, draft: its name
   BodyValue value = BodyValue::position;  // body: what it reads
   std::vector<double> angle_axis{0, 0, 1};  // body angle, 3D: about this axis (made unit)
@@ -280,7 +270,7 @@ struct Scene {
   struct Output {
     std::string file;
     double every = 0.01;
-    std::vector<std::string> fields;
+    std::vector<OutputField> fields;
     // checkpoints (docs/reliability.md): every this many seconds of the simulated clock, or of the wall
     // clock (checkpoint_wall); 0: none
     double checkpoint_every = 0;

@@ -55,8 +55,9 @@ Validation<Dim>::Validation(const Scene& scene) : origin_(scene.tank.origin), ha
       const Probe& probe = scene.probes[probe_index(v.probe)];
       e.column = column[probe_index(v.probe)];
       e.unit = probe.reads_force() ? "N" : probe.kind == ProbeKind::pressure ? "Pa" : "m";
-      e.what = v.component.empty() ? fmt::format("probe {} ({})", v.probe, name(probe.kind))
-                                   : fmt::format("probe {} ({}), {}", v.probe, name(probe.kind), v.component);
+      e.what = v.component == ForceComponent::none
+                   ? fmt::format("probe {} ({})", v.probe, name(probe.kind))
+                   : fmt::format("probe {} ({}), {}", v.probe, name(probe.kind), name(v.component));
     } else if (v.quantity == ValidationQuantity::body) {
       e.body = body_index(v.body);
       e.unit = v.value == BodyValue::position ? "m" : v.value == BodyValue::angle ? "rad" : "m/s";
@@ -90,13 +91,12 @@ double Validation<Dim>::quantity(Entry& e, const Particles<Dim>& p, const RigidB
     return front - origin_[a];
   }
   if (v.quantity == ValidationQuantity::probe) {
-    if (v.component.empty()) return probe_values[e.column];
-    if (v.component == "magnitude")
+    if (v.component == ForceComponent::none) return probe_values[e.column];
+    if (v.component == ForceComponent::magnitude)
       return std::sqrt(probe_values[e.column] * probe_values[e.column] +
                        probe_values[e.column + 1] * probe_values[e.column + 1] +
                        probe_values[e.column + 2] * probe_values[e.column + 2]);
-    const int a = static_cast<int>(std::find(std::begin(axis_name), std::end(axis_name), v.component) - std::begin(axis_name));
-    return probe_values[e.column + a];
+    return probe_values[e.column + (static_cast<int>(v.component) - static_cast<int>(ForceComponent::x))];
   }
   const auto& body = bodies->bodies()[e.body];
   if (v.quantity == ValidationQuantity::body) {
