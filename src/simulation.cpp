@@ -886,21 +886,38 @@ void Simulation<Dim>::write_stop_frame(Output& output) {
   output.flush();
 }
 
+namespace {
+void put_record(StateArchive& a, const std::string& key, double v) { a.put(key, v); }
+void put_record(StateArchive& a, const std::string& key, std::size_t v) { a.put_integer(key, static_cast<std::int64_t>(v)); }
+void put_record(StateArchive& a, const std::string& key, int v) { a.put_integer(key, v); }
+void put_record(StateArchive& a, const std::string& key, const std::string& v) { a.put_text(key, v); }
+void get_record(const StateArchive& a, const std::string& key, double& v) { v = a.real(key); }
+void get_record(const StateArchive& a, const std::string& key, std::size_t& v) { v = static_cast<std::size_t>(a.integer(key)); }
+void get_record(const StateArchive& a, const std::string& key, int& v) { v = static_cast<int>(a.integer(key)); }
+void get_record(const StateArchive& a, const std::string& key, std::string& v) { v = a.text(key); }
+}  // namespace
+
+// The clock, the counters and the health guards' first events a checkpoint carries, each by its name.
+template <int Dim>
+template <class Self, class F>
+void Simulation<Dim>::each_record(Self& self, F&& f) {
+  f("time", self.time_), f("dt", self.dt_), f("next_frame", self.next_frame_), f("wall", self.wall_);
+  f("steps", self.steps_), f("spilled", self.spilled_), f("collisions", self.collisions_), f("kept_out", self.kept_out_);
+  f("first_spill", self.first_spill_), f("first_collision", self.first_collision_), f("first_kept_out", self.first_kept_out_);
+  f("through_walls_most", self.through_walls_.most), f("through_walls_first_particle", self.through_walls_.first_particle);
+  f("through_walls_first_time", self.through_walls_.first_time), f("through_walls_first_wall", self.through_walls_.first_wall);
+  f("shortfall_steps", self.shortfall_.steps), f("shortfall_worst", self.shortfall_.worst);
+  f("shortfall_at", self.shortfall_.at), f("shortfall_body", self.shortfall_.body);
+  f("energy_gain", self.energy_gain_);
+  f("coupling_iterations", self.coupling_iterations_), f("coupling_ppe_iterations", self.coupling_ppe_iterations_);
+  f("coupling_residual", self.coupling_residual_);
+}
+
 template <int Dim>
 void Simulation<Dim>::save(StateArchive& a) const {
   a.put_text("simulation/model", name(scene_.fluid.model));
   a.put_integer("simulation/dimension", Dim);
-  a.put("simulation/clock", std::vector<double>{time_, dt_, next_frame_, wall_});
-  a.put_integers("simulation/counters",
-                 std::vector<std::size_t>{steps_, spilled_, collisions_, kept_out_, through_walls_.most,
-                                          through_walls_.first_particle, shortfall_.steps,
-                                          static_cast<std::size_t>(coupling_iterations_),
-                                          static_cast<std::size_t>(coupling_ppe_iterations_)});
-  a.put("simulation/firsts", std::vector<double>{first_spill_, first_collision_, first_kept_out_,
-                                                 through_walls_.first_time, energy_gain_, coupling_residual_,
-                                                 shortfall_.worst, shortfall_.at});
-  a.put_text("simulation/through_walls_first_wall", through_walls_.first_wall);
-  a.put_text("simulation/shortfall_body", shortfall_.body);
+  each_record(*this, [&](const char* key, const auto& value) { put_record(a, std::string("simulation/") + key, value); });
   a.put("simulation/probe_values", probe_values_);
   for (const auto& s : stages_) a.put("stages/" + s.name, std::vector<double>{s.seconds, s.kinetic, s.potential});
   particles_.save(a);
@@ -916,18 +933,7 @@ void Simulation<Dim>::restore(const StateArchive& a) {
     throw std::runtime_error(fmt::format("checkpoint: it holds a {}D {} run, the scene is a {}D {} one",
                                          a.integer("simulation/dimension"), a.text("simulation/model"), Dim,
                                          name(scene_.fluid.model)));
-  const auto& clock = a.reals("simulation/clock");
-  time_ = clock.at(0), dt_ = clock.at(1), next_frame_ = clock.at(2), wall_ = clock.at(3);
-  std::vector<std::size_t> n;
-  a.get_integers("simulation/counters", n);
-  steps_ = n.at(0), spilled_ = n.at(1), collisions_ = n.at(2), kept_out_ = n.at(3), through_walls_.most = n.at(4);
-  through_walls_.first_particle = n.at(5), shortfall_.steps = n.at(6);
-  coupling_iterations_ = static_cast<int>(n.at(7)), coupling_ppe_iterations_ = static_cast<int>(n.at(8));
-  const auto& f = a.reals("simulation/firsts");
-  first_spill_ = f.at(0), first_collision_ = f.at(1), first_kept_out_ = f.at(2), through_walls_.first_time = f.at(3);
-  energy_gain_ = f.at(4), coupling_residual_ = f.at(5), shortfall_.worst = f.at(6), shortfall_.at = f.at(7);
-  through_walls_.first_wall = a.text("simulation/through_walls_first_wall");
-  shortfall_.body = a.text("simulation/shortfall_body");
+  each_record(*this, [&](const char* key, auto& value) { get_record(a, std::string("simulation/") + key, value); });
   probe_values_ = a.reals("simulation/probe_values");
   for (auto& s : stages_)
     if (a.has("stages/" + s.name)) {

@@ -103,6 +103,9 @@ class Simulation {
   // restore() into a Simulation built from the same scene, which then goes on as the saved one would.
   void save(StateArchive& a) const;
   void restore(const StateArchive& a);
+  // Calls f(name, member) for each record of the clock and the counters that save() and restore() carry.
+  template <class Self, class F>
+  static void each_record(Self& self, F&& f);
   void add_wall_time(double seconds) { wall_ += seconds; }  // time spent outside the steps (checkpoints)
   void step();
 
