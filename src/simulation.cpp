@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include "body_inputs.hpp"
+#include "isph_solver.hpp"
 
 #include "stop_request.hpp"
 
@@ -44,11 +45,6 @@ TankMotion<Dim> make_tank_motion(const Scene::TankMotion& mo) {
   return TankMotion<Dim>::table(std::move(splines), mo.quantity == TableQuantity::rotation, pivot, axis);
 }
 
-// What sets the step, for the advice of a run that stopped: the model's own CFL factor.
-std::string step_keys(const Scene& s) {
-  return s.fluid.model == FluidModel::wcsph ? "a smaller fluid.wcsph.cfl or time.max_dt" : "a smaller time.cfl or time.max_dt";
-}
-
 KernelType kernel_type(KernelFunction k) {
   return k == KernelFunction::wendland_c2 ? KernelType::wendland_c2 : KernelType::cubic_spline;
 }
@@ -72,8 +68,7 @@ Simulation<Dim>::Simulation(const Scene& scene)
   if (tank_motion_.moves()) place_moving_walls();
   set_particle_mass();
   set_domain(tank);
-  if (scene.fluid.model == FluidModel::wcsph) build_wcsph();
-  else build_isph();
+  build_fluid();
   start_energy_watch(tank);
   index_probes();
 }
@@ -189,59 +184,49 @@ void Simulation<Dim>::set_domain(const Tank<Dim>& tank) {
 }
 
 template <int Dim>
-void Simulation<Dim>::build_wcsph() {
-  const Scene& scene = scene_;
-  if (bodies_ && (bodies_->any_passive() || bodies_->any_projected()))  // the scene's validation says so first, with the file and line
-    throw std::runtime_error("the koshizuka-oka coupling and a body solved in the projection need fluid.model: isph");
-  WcsphParameters<Dim> par;
-  par.eos = {scene.fluid.density, scene.fluid.wcsph.sound_speed, 7.0};
-  par.nu = scene.fluid.viscosity;
-  par.gravity = to_vec<Dim>(scene.gravity);
-  par.artificial_viscosity = scene.fluid.wcsph.artificial_viscosity;
-  const auto dd = scene.fluid.wcsph.density_diffusion;
-  par.diffusion = dd == DensityDiffusionTerm::antuono              ? DensityDiffusion::antuono
-                  : dd == DensityDiffusionTerm::molteni_colagrossi ? DensityDiffusion::molteni_colagrossi
-                                                                   : DensityDiffusion::none;
-  par.delta = scene.fluid.wcsph.diffusion_coefficient;
-  par.cfl = scene.fluid.wcsph.cfl;
-  par.max_dt = scene.time.max_dt;
-  par.body_reactions = bodies_ && bodies_->has_bullet();
-  wcsph_ = std::make_unique<Wcsph<Dim>>(particles_, kernel_, par, scene.fluid.neighbour_skin * kernel_.h());
-  wcsph_->hydrostatic_start();
-  assemble_wcsph_stages();
-  wcsph_->neighbour_search();
+const Isph<Dim>* Simulation<Dim>::isph() const {
+  const auto* solver = dynamic_cast<const IsphSolver<Dim>*>(fluid_.get());
+  return solver ? &solver->model() : nullptr;
 }
 
 template <int Dim>
-void Simulation<Dim>::build_isph() {
-  const Scene& scene = scene_;
-  IsphParameters<Dim> par;
-  par.rho0 = scene.fluid.density;
-  par.nu = scene.fluid.viscosity;
-  par.gravity = to_vec<Dim>(scene.gravity);
-  par.alpha = scene.fluid.pressure_poisson.relaxation;
-  par.beta = scene.fluid.free_surface_threshold;
-  par.solver = scene.fluid.pressure_poisson.solver == PoissonSolver::cholmod ? PressureSolverType::cholmod : PressureSolverType::cg;
-  par.two_level = scene.fluid.pressure_poisson.preconditioner != Preconditioner::jacobi;
-  par.additive = scene.fluid.pressure_poisson.preconditioner == Preconditioner::two_level_additive;
-  par.tolerance = scene.fluid.pressure_poisson.tolerance;
-  par.max_iterations = scene.fluid.pressure_poisson.max_iterations;
-  par.time_step.cfl = scene.time.cfl;
-  par.time_step.max_dt = scene.time.max_dt;
-  par.shifting = scene.fluid.shifting;
-  par.smagorinsky = scene.fluid.turbulence == Turbulence::smagorinsky ? scene.fluid.smagorinsky_constant : 0.0;
-  par.body_reactions = bodies_ && bodies_->has_bullet();
-  for (const auto& b : scene.bodies) par.walled_bodies.push_back(holds_water(b.shape));
-  par.walled_bodies.resize(scene.bodies.size() + scene.obstacles.size(), 1);  // obstacles are walls
-  if (bodies_)
-    for (const auto& b : bodies_->bodies())
-      par.body_masses.push_back(b.input.obstacle ? std::numeric_limits<double>::infinity()
-                                                 : b.mass / (Dim == 2 ? scene.depth : 1.0));
-  isph_ = std::make_unique<Isph<Dim>>(particles_, kernel_, par, scene.fluid.neighbour_skin * kernel_.h());
-  assemble_isph_stages();
-  // Density and free surface of the initial state, for frame 0.
-  isph_->neighbour_search();
-  isph_->density_and_free_surface();
+Isph<Dim>* Simulation<Dim>::isph() {
+  auto* solver = dynamic_cast<IsphSolver<Dim>*>(fluid_.get());
+  return solver ? &solver->model() : nullptr;
+}
+
+// The model fluid.model names, its stages assembled, and its state of frame 0.
+template <int Dim>
+void Simulation<Dim>::build_fluid() {
+  fluid_ = make_fluid_solver<Dim>(run_context());
+  stages_.clear();
+  fluid_->assemble();
+  fluid_->prepare();
+}
+
+// What the models see of the run: its scene, particles, bodies and clock, and its own stages.
+template <int Dim>
+RunContext<Dim> Simulation<Dim>::run_context() {
+  return {scene_,
+          particles_,
+          kernel_,
+          bodies_.get(),
+          clock_,
+          coupling_,
+          [this](std::string name, std::string what, std::function<void()> run) {
+            add_stage(std::move(name), std::move(what), std::move(run));
+          },
+          [this](std::string name, double position_offset, double rate_offset) {
+            add_tank_stage(std::move(name), position_offset, rate_offset);
+          },
+          [this] { add_damping_stage(); },
+          [this] { add_common_stages(); },
+          [this](const std::string& wrench_what) { add_body_stages(wrench_what); },
+          [this](double stable) { return require_step(stable); },
+          [this](std::size_t parted) {
+            if (collisions_ == 0) first_collision_ = clock_.time;
+            collisions_ += parted;
+          }};
 }
 
 template <int Dim>
@@ -299,183 +284,34 @@ void Simulation<Dim>::add_stage(std::string name, std::string what, std::functio
 }
 
 template <int Dim>
-void Simulation<Dim>::assemble_isph_stages() {
-  auto& f = *isph_;
-  stages_.clear();
-  auto add = [this](std::string name, std::string what, std::function<void()> run) {
-    add_stage(std::move(name), std::move(what), std::move(run));
-  };
-  add("neighbour_search", "cell list with Verlet skin; re-sort by cell on rebuild", [&f] { f.neighbour_search(); });
-  if (f.parameters().shifting)
-    add("particle_shifting", "Fickian shifting, tangential at the free surface (Lind et al. 2012)",
-        [this, &f] { f.particle_shifting(dt_); });
-  add("density_free_surface", "summation density; free surface where rho < beta rho0",
-      [&f] { f.density_and_free_surface(); });
-  if (f.parameters().smagorinsky > 0)
-    add("eddy_viscosity", fmt::format("Smagorinsky: nu_t = (C_s dx)^2 |S|, C_s = {}", f.parameters().smagorinsky),
-        [&f] { f.eddy_viscosity(); });
-  add("time_step", "adaptive dt: CFL, viscous and body-force limits", [this, &f] {
-    // Land on time.end without a sliver of a step: the density term scales as 1/dt^2, and a tiny last
-    // step would turn a small density error into a large velocity. A remainder between one and two
-    // steps is split in two; one that exceeds a step by round-off only is taken whole (halving the
-    // step at a fixed density error doubles the velocity the density term makes).
-    const double stable = require_step(f.stable_time_step()), left = scene_.time.end - time_;
-    dt_ = left <= stable * (1 + 1e-6) ? left : left < 2 * stable ? 0.5 * left : stable;
-  });
-  // the projection solves for the end of the step: the walls' velocity and acceleration then
-  add_tank_stage("tank_motion", 0.0, 1.0);
-  add("predictor", f.parameters().smagorinsky > 0 ? "u* = u + dt (div((nu + nu_t) grad u) + g)" : "u* = u + dt (nu lap u + g)",
-      [this, &f] { f.predictor(dt_); });
-  const std::string solve_what = scene_.fluid.pressure_poisson.solver == PoissonSolver::cholmod
-                                     ? "sparse Cholesky (CHOLMOD)"
-                                     : scene_.fluid.pressure_poisson.preconditioner == Preconditioner::two_level
-                                           ? "CG with the two-level preconditioner (Jacobi, aggregates by CHOLMOD), warm-started"
-                                     : scene_.fluid.pressure_poisson.preconditioner == Preconditioner::two_level_additive
-                                           ? "CG with the additive two-level preconditioner (Jacobi + aggregates by CHOLMOD), warm-started"
-                                           : "Jacobi-preconditioned CG, warm-started";
-  if (bodies_ && bodies_->any_strong()) {
-    // The body's acceleration enters the pressure solve through its particles' wall condition, and the
-    // pressure sets the body's acceleration: iterate the two to agreement within the step (an explicit
-    // hand-off is unstable once the added mass exceeds the body's mass).
-    add("strong_coupling",
-        "sub-iterations: PPE (seed 000 eq. (1)) assembled and solved with the bodies' trial accelerations, "
-        "fluid wrench, quasi-Newton update (IQN-ILS with the last steps' pairs), until the accelerations agree; " + solve_what,
-        [this, &f] {
-          bodies_->start_iterations();
-          coupling_ppe_iterations_ = 0;
-          // in units of |g|; without gravity, of the standard gravity (a zero tolerance never converges)
-          const double g = f.parameters().gravity.norm();
-          const double tolerance = scene_.coupling_tolerance * (g > 0 ? g : 9.80665);
-          for (int k = 0;; ++k) {
-            // the matrix depends on the positions only: assembled once, then the body rows' sources
-            if (k == 0) {
-              f.pressure_poisson_assembly(dt_);
-            } else {
-              f.pressure_poisson_update_bodies();
-            }
-            solve_coupled(f);
-            f.pressure_reactions();  // the water's own pressure acceleration once, in the corrector
-            bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body());
-            const double residual = bodies_->relax(particles_);
-            coupling_iterations_ = k + 1;
-            coupling_residual_ = residual;
-            if (residual <= tolerance) break;
-            if (!std::isfinite(residual))
-              throw std::runtime_error(fmt::format(
-                  "strong coupling diverged at t = {:.6g} s: body '{}' has a non-finite acceleration residual after {} "
-                  "sub-iterations; use coupling: bullet-explicit for it, or a finer fluid.spacing",
-                  time_, bodies_->bodies()[bodies_->worst()].input.name, k + 1));
-            if (k + 1 >= scene_.coupling_iterations) {
-              // The step goes on with its best iterate, its pressure solved again, as implicit coupling
-              // codes go on at their limit, and the run says so at the end. (Water clipped at zero
-              // pressure in a film between a light body and a wall makes the map non-smooth, and
-              // the update does not always converge within the limit: docs/methods.md.)
-              const double best = bodies_->restore_best(particles_);
-              f.pressure_poisson_update_bodies();
-              solve_coupled(f);
-              f.pressure_reactions();
-              bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body());
-              coupling_residual_ = best;
-              shortfall_.add(time_, best, bodies_->bodies()[bodies_->worst()].input.name);
-              break;
-            }
-          }
-        });
-    add("corrector", "u = u* - dt grad P / rho0; x += dt u; clock advanced", [this, &f] {
-      f.corrector(dt_);
-      time_ += dt_;
-      ++steps_;
-    });
-  } else {
-    add("pressure_poisson_assembly",
-        bodies_ && bodies_->any_passive()
-            ? "seed 000 eq. (1), one row per interior water and solid particle (variable density) and wetted wall particle"
-            : "seed 000 eq. (1), one row per interior water and wetted wall particle",
-        [this, &f] { f.pressure_poisson_assembly(dt_); });
-    add("pressure_poisson_solve", solve_what, [&f] { f.pressure_poisson_solve(); });
-    add("corrector", "u = u* - dt grad P / rho0; x += dt u; clock advanced", [this, &f] {
-      f.corrector(dt_);
-      time_ += dt_;
-      ++steps_;
-    });
-  }
-  add("particle_collisions", "water pairs nearer than dx/2 (not at the surface) parted, their approach stopped (MPS collisions)",
-      [this, &f] {
-        if (const std::size_t n = f.particle_collisions(); n > 0) {
-          if (collisions_ == 0) first_collision_ = time_;
-          collisions_ += n;
-        }
-      });
-  add_tank_stage("tank_move", 0.0, 0.0);  // the clock has advanced: the walls to where they are now
-  add_damping_stage();
-  if (bodies_) add_body_stages(f, "the water's force on the body particles, summed per body into force and torque");
-  add_common_stages();
-}
-
-template <int Dim>
-void Simulation<Dim>::solve_coupled(Isph<Dim>& f) {
-  f.pressure_poisson_solve();
-  coupling_ppe_iterations_ += f.last_solve().iterations;
-}
-
-template <int Dim>
-void Simulation<Dim>::assemble_wcsph_stages() {
-  auto& f = *wcsph_;
-  stages_.clear();
-  add_stage("neighbour_search", "cell list with Verlet skin; re-sort by cell on rebuild", [&f] { f.neighbour_search(); });
-  add_stage("time_step", "seed 001 eq. (16) with the CFL factor; body-force limit", [this, &f] {
-    dt_ = std::min(require_step(f.stable_time_step()), scene_.time.end - time_);
-  });
-  const std::string extras =
-      std::string(scene_.fluid.wcsph.artificial_viscosity > 0 ? " + artificial viscosity" : "") +
-      (scene_.fluid.wcsph.density_diffusion != DensityDiffusionTerm::none ? " + " + name(scene_.fluid.wcsph.density_diffusion) + " density diffusion" : "");
-  add_tank_stage("tank_motion", 0.0, 0.0);
-  add_stage("half_step", "wall pressure (Adami); continuity, Tait EOS, momentum with Cleary viscosity" + extras +
-                             "; x, u, rho to n+1/2",
-            [this, &f] { f.half_step(dt_); });
-  add_tank_stage("tank_half_step", 0.5, 0.5);  // the full step's rates are taken at n+1/2
-  add_stage("full_step", "the same rates at n+1/2; symplectic update to n+1; clock advanced", [this, &f] {
-    f.full_step(dt_);
-    time_ += dt_;
-    ++steps_;
-  });
-  add_tank_stage("tank_move", 0.0, 0.0);
-  // Explicit: the water's force at n+1/2, which its own update used, handed to Bullet once.
-  add_damping_stage();
-  if (bodies_) add_body_stages(f, "the water's force on the body particles at n+1/2, summed per body");
-  add_common_stages();
-}
-
-template <int Dim>
-template <class Fluid>
-void Simulation<Dim>::add_body_stages(const Fluid& f, const std::string& wrench_what) {
+void Simulation<Dim>::add_body_stages(const std::string& wrench_what) {
   if (bodies_->any_passive())
     add_stage("passive_solid",
               "Koshizuka-Oka: the solid particles' projected velocities made rigid (seed 000 eq. (2), with the "
               "inertia tensor in 3D), the bodies moved, their particles placed",
-              [this] { bodies_->move_passive_solids(particles_, dt_); });
+              [this] { bodies_->move_passive_solids(particles_, clock_.dt); });
   if (!bodies_->has_bullet()) return;
   if (bodies_->any_projected())
     add_stage("projected_wrench", "the projection's change of the rigid particles' velocities beyond gravity, summed per body",
-              [this] { bodies_->gather_projected_wrench(particles_, dt_); });
+              [this] { bodies_->gather_projected_wrench(particles_, clock_.dt); });
   add_stage("body_wrench", wrench_what,
-            [this, &f] { bodies_->gather_wrench(particles_, f.reaction(), f.reaction_body()); });
+            [this] { bodies_->gather_wrench(particles_, fluid_->reaction(), fluid_->reaction_body()); });
   add_stage("bullet_step",
             tank_motion_.moves() ? "Bullet: wrench, gravity and contacts over dt, the tank's walls moved with it (kinematic); "
                                    "body particles placed from the bodies"
                                  : "Bullet: wrench, gravity and contacts over dt; body particles placed from the bodies",
             [this] {
               if (tank_motion_.moves()) {  // the clock has advanced: the tank's pose at the end of the step
-                const auto f = tank_motion_.frame(time_);
+                const auto f = tank_motion_.frame(clock_.time);
                 bodies_->move_tank(f.c, f.d, f.R);
               }
-              bodies_->step(dt_, time_);
+              bodies_->step(clock_.dt, clock_.time);
               bodies_->place_particles(particles_);
             });
   add_stage("water_out_of_bodies", "water found past a body's first particles put back to their depth, its velocity into the body taken off",
-            [this, &f] {
-              if (const std::size_t n = bodies_->keep_water_out(particles_, f.neighbours()); n > 0) {
-                if (kept_out_ == 0) first_kept_out_ = time_;
+            [this] {
+              if (const std::size_t n = bodies_->keep_water_out(particles_, fluid_->neighbours()); n > 0) {
+                if (kept_out_ == 0) first_kept_out_ = clock_.time;
                 kept_out_ += n;
               }
             });
@@ -493,7 +329,7 @@ void Simulation<Dim>::add_tank_stage(std::string name, double position_offset, d
             fmt::format("tank walls ({}): position at {}, velocity and acceleration at {}", motion, when(position_offset),
                         when(rate_offset)),
             [this, position_offset, rate_offset] {
-              tank_motion_.place_walls(particles_, time_ + position_offset * dt_, time_ + rate_offset * dt_);
+              tank_motion_.place_walls(particles_, clock_.time + position_offset * clock_.dt, clock_.time + rate_offset * clock_.dt);
             });
 }
 
@@ -506,7 +342,7 @@ void Simulation<Dim>::add_damping_stage() {
   add_stage("damping_zones",
             fmt::format("wave absorption: u <- u exp(-rate s^2 dt) in {} zone{}", damping_zones_.size(),
                         damping_zones_.size() > 1 ? "s" : ""),
-            [this] { damp_waves(particles_, damping_zones_, dt_); });
+            [this] { damp_waves(particles_, damping_zones_, clock_.dt); });
 }
 
 template <int Dim>
@@ -520,18 +356,18 @@ void Simulation<Dim>::add_common_stages() {
                                 ? fmt::format("sample the quantities of {} validation entries over their windows",
                                               validation_.size())
                                 : std::string("sample the quantity of the validation entry over its window"),
-              [this] { validation_.sample(time_, particles_, bodies_.get(), probe_values_); });
+              [this] { validation_.sample(clock_.time, particles_, bodies_.get(), probe_values_); });
   add_stage("statistics_output", "per-step statistics; frames every output.every", [this] {
     if (!output_) return;
-    const int its = isph_ ? isph_->last_solve().iterations : 0;
-    const double res = isph_ ? isph_->last_solve().relative_residual : 0.0;
-    output_->record({time_, dt_, omp_get_wtime() - run_start_, kinetic_energy(), max_water_speed(particles_),
-                     water_volume(), its, res, coupling_iterations_, coupling_residual_, coupling_ppe_iterations_});
+    const SolveReport solve = fluid_->last_solve();
+    output_->record({clock_.time, clock_.dt, omp_get_wtime() - run_start_, kinetic_energy(), max_water_speed(particles_),
+                     water_volume(), solve.iterations, solve.relative_residual, coupling_.iterations, coupling_.residual,
+                     coupling_.ppe_iterations});
     if (bodies_) record_bodies();
     const double every = scene_.output.every;
-    if (time_ >= next_frame_ - 1e-9 * every || time_ >= scene_.time.end - 1e-12) {
-      output_->write_frame(time_, particles_);
-      while (next_frame_ <= time_ + 1e-9 * every) next_frame_ += every;
+    if (clock_.time >= next_frame_ - 1e-9 * every || clock_.time >= scene_.time.end - 1e-12) {
+      output_->write_frame(clock_.time, particles_);
+      while (next_frame_ <= clock_.time + 1e-9 * every) next_frame_ += every;
     }
   });
 }
@@ -544,7 +380,7 @@ void Simulation<Dim>::declare_output(Output& out) const {
                       probe.reads_force() ? 3u : 1u});
   out.declare_probes(probes);
   out.declare_validation(validation_.declared());
-  if (isph_ && bodies_ && bodies_->any_strong()) out.declare_coupling();
+  if (fluid_->solves_pressure() && bodies_ && bodies_->any_strong()) out.declare_coupling();
   if (!bodies_) return;
   const auto describe = [](const BodySpec& spec) { return flotsam::describe(spec.shape, Dim); };
   std::vector<std::pair<std::string, std::string>> obstacles;
@@ -583,13 +419,13 @@ void Simulation<Dim>::record_bodies() {
     const auto& q = body.state.orientation;
     row.orientation = {q.w(), q.x(), q.y(), q.z()};
   }
-  output_->record_bodies(time_, body_rows_);
+  output_->record_bodies(clock_.time, body_rows_);
 }
 
 template <int Dim>
 void Simulation<Dim>::sample_probes() {
   // Probes are the tank's instruments: in a moving tank they move and turn with it.
-  const auto frame = tank_motion_.frame(time_);
+  const auto frame = tank_motion_.frame(clock_.time);
   const Vec<Dim> up = frame.R * up_;
   double* value = probe_values_.data();
   for (std::size_t q = 0; q < probe_points_.size(); ++q) {
@@ -609,7 +445,7 @@ void Simulation<Dim>::sample_probes() {
                                            : probe_pressure_over(particles_, kernel_, x, frame.to_world(to_vec<Dim>(probe.to)),
                                                                  scene_.fluid.spacing);
   }
-  if (output_) output_->record_probes(time_, probe_values_);
+  if (output_) output_->record_probes(clock_.time, probe_values_);
 }
 
 // A step so short that the run would take more than a billion of them stops it, saying why: its
@@ -624,7 +460,7 @@ double Simulation<Dim>::require_step(double stable) const {
       "at t = {:.6g} s (step {}) the stable time step fell to {:.3g} s, below 1e-9 of the run's length (time.end = "
       "{:.6g} s): the run would take more than 10^9 steps. The fastest particle moves at {:.3g} m/s and gravity is "
       "{:.3g} m/s^2: look at the scene's gravity and its bodies' velocities",
-      time_, steps_, stable, scene_.time.end, fastest, to_vec<Dim>(scene_.gravity).norm()));
+      clock_.time, clock_.steps, stable, scene_.time.end, fastest, to_vec<Dim>(scene_.gravity).norm()));
 }
 
 template <int Dim>
@@ -633,7 +469,7 @@ void Simulation<Dim>::check_health() {
   std::ptrdiff_t bad = n, spills = 0;
   // the domain is the tank's: in a moving tank, where the particle is in the tank's rest frame
   const bool moving = tank_motion_.moves();
-  const auto frame = tank_motion_.frame(time_);
+  const auto frame = tank_motion_.frame(clock_.time);
   const auto outside = [&](const Vec<Dim>& x) {
     return !(x.array() >= domain_lo_.array()).all() || !(x.array() <= domain_hi_.array()).all();
   };
@@ -682,7 +518,7 @@ void Simulation<Dim>::check_health() {
     const Vec<Dim> x = moving ? frame.to_rest(particles_.position[first_behind]) : particles_.position[first_behind];
     behind_wall(x, side);
     if (through_walls_.most == 0) {
-      through_walls_.first_time = time_;
+      through_walls_.first_time = clock_.time;
       through_walls_.first_particle = particles_.id[first_behind];
       through_walls_.first_wall = wall_names(Dim)[side];
     }
@@ -693,26 +529,26 @@ void Simulation<Dim>::check_health() {
           "unstable at step {}, t = {:.6g} s: {} water particles are more than a spacing behind the tank's walls, "
           "leaking through them (particle {} behind the {} wall, x = [{:.4g}] m); try {}, more "
           "tank.wall_layers (health.through_walls is the limit, {} of the water)",
-          steps_, time_, behind, particles_.id[first_behind], wall_names(Dim)[side],
+          clock_.steps, clock_.time, behind, particles_.id[first_behind], wall_names(Dim)[side],
           fmt::join(particles_.position[first_behind].data(), particles_.position[first_behind].data() + Dim, ", "),
-          step_keys(scene_), scene_.health.through_walls));
+          fluid_->step_keys(), scene_.health.through_walls));
   }
   // The step was planned for time.cfl h of motion at its fastest: water that moved more than h in it,
   // and more than twice the plan, accelerated several-fold within one step, which a stable flow does not.
-  const double planned = scene_.fluid.model == FluidModel::wcsph ? 0.5 * scene_.fluid.wcsph.cfl : scene_.time.cfl;
-  if (bad == n && std::sqrt(fastest2) * dt_ > std::max(1.0, 2 * planned) * kernel_.h()) {
+  const double planned = fluid_->planned_motion();
+  if (bad == n && std::sqrt(fastest2) * clock_.dt > std::max(1.0, 2 * planned) * kernel_.h()) {
     std::ptrdiff_t fastest = 0;
     for (std::ptrdiff_t i = 0; i < n; ++i)
       if (particles_.kind[i] == ParticleKind::water && particles_.velocity[i].squaredNorm() == fastest2) fastest = i;
     throw std::runtime_error(fmt::format(
         "unstable at step {}, t = {:.6g} s: water particle {} moved {:.3g} h in one step (|u| = {:.4g} m/s, dt = {:.4g} s, "
         "x = [{:.4g}] m), a CFL breach: the step was planned for {} h; try {}",
-        steps_, time_, particles_.id[fastest], std::sqrt(fastest2) * dt_ / kernel_.h(), std::sqrt(fastest2), dt_,
+        clock_.steps, clock_.time, particles_.id[fastest], std::sqrt(fastest2) * clock_.dt / kernel_.h(), std::sqrt(fastest2), clock_.dt,
         fmt::join(particles_.position[fastest].data(), particles_.position[fastest].data() + Dim, ", "),
-        scene_.fluid.model == FluidModel::wcsph ? "at most" : fmt::format("{}", scene_.time.cfl), step_keys(scene_)));
+        fluid_->planned_motion_text(), fluid_->step_keys()));
   }
   if (spills > 0 && bad == n) {
-    if (spilled_ == 0) first_spill_ = time_;
+    if (spilled_ == 0) first_spill_ = clock_.time;
     spilled_ += static_cast<std::size_t>(spills);
     particles_.remove([&](std::size_t i) {
       const Vec<Dim> x = moving ? frame.to_rest(particles_.position[i]) : particles_.position[i];
@@ -740,8 +576,8 @@ void Simulation<Dim>::check_health() {
   throw std::runtime_error(fmt::format(
       "unstable at step {}, t = {:.6g} s: {} {} {} (x = [{}] m, u = [{}] m/s, P = {:.4g} Pa); "
       "try {}",
-      steps_, time_, what, particles_.id[bad], cause, xs, us,
-      particles_.pressure[bad], step_keys(scene_)));
+      clock_.steps, clock_.time, what, particles_.id[bad], cause, xs, us,
+      particles_.pressure[bad], fluid_->step_keys()));
 }
 
 template <int Dim>
@@ -757,7 +593,7 @@ void Simulation<Dim>::watch_energy() {
         "unstable at step {}, t = {:.6g} s: the bodies' contacts did {:.4g} J of work on them, {:.3g} % of the {:.4g} J "
         "the water and bodies started with above the floor; contacts with fixed walls and between bodies only take "
         "energy (Bullet's contact solver pushed bodies apart); try a smaller time.max_dt (health.energy_gain is the limit)",
-        steps_, time_, bodies_->contact_work(), 100 * bodies_->contact_work() / energy_scale_, energy_scale_));
+        clock_.steps, clock_.time, bodies_->contact_work(), 100 * bodies_->contact_work() / energy_scale_, energy_scale_));
   if (!(gain > limit)) return;
   const double water = water_energy() - water_energy_start_;
   std::string culprit = fmt::format("the water gained {:.4g} J", water);
@@ -770,7 +606,7 @@ void Simulation<Dim>::watch_energy() {
       if (const double e = bodies_->energy(b) - body_energy_start_[b]; e > most) most = e, worst = b;
     const auto& body = bodies_->bodies()[worst];
     culprit += fmt::format(", body '{}' the most of the bodies, {:.4g} J", body.input.name, most);
-    if (scene_.fluid.model == FluidModel::isph)
+    if (fluid_->solves_pressure())
       advice = body.passive     ? "coupling: bullet for it, "
                : body.projected ? "coupling: bullet-shell for it, "
                : body.strong    ? "coupling: koshizuka-oka or a finer fluid.spacing for it, "
@@ -779,7 +615,7 @@ void Simulation<Dim>::watch_energy() {
   throw std::runtime_error(fmt::format(
       "unstable at step {}, t = {:.6g} s: the water's and bodies' energy grew by {:.3g} % of the {:.4g} J they "
       "started with above the floor, in a tank with no source of energy ({}); try {}{} (health.energy_gain is the limit)",
-      steps_, time_, 100 * gain, energy_scale_, culprit, advice, step_keys(scene_)));
+      clock_.steps, clock_.time, 100 * gain, energy_scale_, culprit, advice, fluid_->step_keys()));
 }
 
 namespace {
@@ -835,20 +671,20 @@ void Simulation<Dim>::run(Output* output, const std::function<void(const RunProg
                           std::optional<double> until, const std::function<bool()>& pause) {
   output_ = output;
   run_start_ = omp_get_wtime() - wall_;
-  const bool start = steps_ == 0;
+  const bool start = clock_.steps == 0;
   if (output_ && output_->frames() == 0) {
     if (!probe_points_.empty()) sample_probes();
     if (bodies_) record_bodies();
-    output_->write_frame(time_, particles_);
+    output_->write_frame(clock_.time, particles_);
     next_frame_ = scene_.output.every;
   } else if (start && !probe_points_.empty() && !validation_.empty()) {
     sample_probes();
   }
-  if (start && !validation_.empty()) validation_.sample(time_, particles_, bodies_.get(), probe_values_);
+  if (start && !validation_.empty()) validation_.sample(clock_.time, particles_, bodies_.get(), probe_values_);
   const double end = until ? std::min(*until, scene_.time.end) : scene_.time.end;
   double last_report = -1, last_flush = wall_;
   try {
-    while (time_ < end - 1e-12) {
+    while (clock_.time < end - 1e-12) {
       if (const int signal = stop_signal(); signal != 0) {  // SIGINT or SIGTERM: between steps
         stopped_by_ = signal;
         break;
@@ -860,7 +696,7 @@ void Simulation<Dim>::run(Output* output, const std::function<void(const RunProg
         last_flush = wall_;
       }
       if (progress && wall_ - last_report > 0.5) {
-        progress({time_, scene_.time.end, wall_, steps_});
+        progress({clock_.time, scene_.time.end, wall_, clock_.steps});
         last_report = wall_;
       }
       if (pause && pause()) break;
@@ -882,7 +718,7 @@ void Simulation<Dim>::run(Output* output, const std::function<void(const RunProg
 template <int Dim>
 void Simulation<Dim>::write_stop_frame(Output& output) {
   // a run asked to stop ends with a frame of where it stopped
-  if (output.frames() > 0 && output.last_frame_time() < time_) output.write_frame(time_, particles_);
+  if (output.frames() > 0 && output.last_frame_time() < clock_.time) output.write_frame(clock_.time, particles_);
   output.flush();
 }
 
@@ -901,16 +737,16 @@ void get_record(const StateArchive& a, const std::string& key, std::string& v) {
 template <int Dim>
 template <class Self, class F>
 void Simulation<Dim>::each_record(Self& self, F&& f) {
-  f("time", self.time_), f("dt", self.dt_), f("next_frame", self.next_frame_), f("wall", self.wall_);
-  f("steps", self.steps_), f("spilled", self.spilled_), f("collisions", self.collisions_), f("kept_out", self.kept_out_);
+  f("time", self.clock_.time), f("dt", self.clock_.dt), f("next_frame", self.next_frame_), f("wall", self.wall_);
+  f("steps", self.clock_.steps), f("spilled", self.spilled_), f("collisions", self.collisions_), f("kept_out", self.kept_out_);
   f("first_spill", self.first_spill_), f("first_collision", self.first_collision_), f("first_kept_out", self.first_kept_out_);
   f("through_walls_most", self.through_walls_.most), f("through_walls_first_particle", self.through_walls_.first_particle);
   f("through_walls_first_time", self.through_walls_.first_time), f("through_walls_first_wall", self.through_walls_.first_wall);
-  f("shortfall_steps", self.shortfall_.steps), f("shortfall_worst", self.shortfall_.worst);
-  f("shortfall_at", self.shortfall_.at), f("shortfall_body", self.shortfall_.body);
+  f("shortfall_steps", self.coupling_.shortfall.steps), f("shortfall_worst", self.coupling_.shortfall.worst);
+  f("shortfall_at", self.coupling_.shortfall.at), f("shortfall_body", self.coupling_.shortfall.body);
   f("energy_gain", self.energy_gain_);
-  f("coupling_iterations", self.coupling_iterations_), f("coupling_ppe_iterations", self.coupling_ppe_iterations_);
-  f("coupling_residual", self.coupling_residual_);
+  f("coupling_iterations", self.coupling_.iterations), f("coupling_ppe_iterations", self.coupling_.ppe_iterations);
+  f("coupling_residual", self.coupling_.residual);
 }
 
 template <int Dim>
@@ -921,8 +757,7 @@ void Simulation<Dim>::save(StateArchive& a) const {
   a.put("simulation/probe_values", probe_values_);
   for (const auto& s : stages_) a.put("stages/" + s.name, std::vector<double>{s.seconds, s.kinetic, s.potential});
   particles_.save(a);
-  if (isph_) isph_->save(a);
-  if (wcsph_) wcsph_->save(a);
+  fluid_->save(a);
   if (bodies_) bodies_->save(a);
   validation_.save(a);
 }
@@ -941,8 +776,7 @@ void Simulation<Dim>::restore(const StateArchive& a) {
       s.seconds = t.at(0), s.kinetic = t.at(1), s.potential = t.at(2);
     }
   particles_.restore(a);
-  if (isph_) isph_->restore(a);
-  if (wcsph_) wcsph_->restore(a);
+  fluid_->restore(a);
   if (bodies_) bodies_->restore(a);
   validation_.restore(a);
 }

@@ -8,9 +8,9 @@
 #include <string>
 
 #include "damping_zone.hpp"
+#include "fluid_solver.hpp"
 #include "isph.hpp"
 #include "rigid_bodies.hpp"
-#include "wcsph.hpp"
 #include "output.hpp"
 #include "particles.hpp"
 #include "scene.hpp"
@@ -26,18 +26,6 @@ struct RunProgress {
   std::size_t steps;
 };
 
-// The steps whose strong coupling reached coupling_iterations above its tolerance (they went on with
-// the last iterate), and the worst of them.
-struct CouplingShortfall {
-  std::size_t steps = 0;
-  double worst = 0, at = 0;  // the largest residual (m/s^2) and its time (s)
-  std::string body;          // whose it was
-  void add(double time, double residual, const std::string& name) {
-    ++steps;
-    if (residual > worst) worst = residual, at = time, body = name;
-  }
-};
-
 template <int Dim>
 class Simulation {
  public:
@@ -47,16 +35,16 @@ class Simulation {
   const Stages& stages() const { return stages_; }
   Particles<Dim>& particles() { return particles_; }
   const Particles<Dim>& particles() const { return particles_; }
-  // The incompressible model (null for a WCSPH scene) and the weakly compressible one (null for ISPH).
-  const Isph<Dim>* isph() const { return isph_.get(); }
-  Isph<Dim>* isph() { return isph_.get(); }  // for diagnostics between steps (Isph::projection_energy_gain)
-  const Wcsph<Dim>* wcsph() const { return wcsph_.get(); }
+  // The incompressible model (null for a WCSPH scene), for diagnostics between steps
+  // (Isph::projection_energy_gain, the pressure system's pins, the coarse solve's fallbacks).
+  const Isph<Dim>* isph() const;
+  Isph<Dim>* isph();
   const RigidBodies<Dim>* bodies() const { return bodies_.get(); }  // null without bodies
-  double time() const { return time_; }
-  double dt() const { return dt_; }
-  std::size_t steps() const { return steps_; }
-  int coupling_iterations() const { return coupling_iterations_; }
-  const CouplingShortfall& coupling_shortfall() const { return shortfall_; }
+  double time() const { return clock_.time; }
+  double dt() const { return clock_.dt; }
+  std::size_t steps() const { return clock_.steps; }
+  int coupling_iterations() const { return coupling_.iterations; }
+  const CouplingShortfall& coupling_shortfall() const { return coupling_.shortfall; }
   // water particles that left the tank over its walls' top, and when the first did (-1: none)
   std::size_t spilled() const { return spilled_; }
   double first_spill() const { return first_spill_; }
@@ -129,18 +117,14 @@ class Simulation {
   void place_moving_walls();
   void set_particle_mass();  // from the lattice sum, so that the resting lattice has density rho0
   void set_domain(const Tank<Dim>& tank);  // the region a particle may not leave
-  void build_wcsph();
-  void build_isph();
+  void build_fluid();
+  RunContext<Dim> run_context();
   void start_energy_watch(const Tank<Dim>& tank);
   void index_probes();
-  void assemble_isph_stages();
-  void assemble_wcsph_stages();
-  void solve_coupled(Isph<Dim>& f);  // a strong coupling's pressure solve, its CG iterations counted
   void add_damping_stage();  // the scene's wave-absorbing zones, if any
   void add_tank_stage(std::string name, double position_offset, double rate_offset);  // moving walls, if any
   void add_common_stages();  // health check, probes, statistics and output
-  template <class Fluid>
-  void add_body_stages(const Fluid& f, const std::string& wrench_what);  // wrench, Bullet, placement
+  void add_body_stages(const std::string& wrench_what);  // wrench, Bullet, placement
   void add_stage(std::string name, std::string what, std::function<void()> run);
   void check_health();
   double require_step(double stable) const;  // stable, or throws if it is below 1e-9 of time.end
@@ -151,8 +135,7 @@ class Simulation {
   Scene scene_;
   Kernel<Dim> kernel_;
   Particles<Dim> particles_;
-  std::unique_ptr<Isph<Dim>> isph_;
-  std::unique_ptr<Wcsph<Dim>> wcsph_;
+  std::unique_ptr<FluidSolver<Dim>> fluid_;
   std::unique_ptr<RigidBodies<Dim>> bodies_;
   std::vector<DampingZone<Dim>> damping_zones_;
   TankMotion<Dim> tank_motion_;  // the tank's prescribed motion, if any
@@ -183,12 +166,9 @@ class Simulation {
   Stages stages_;
   bool measure_energy_ = false;
   Output* output_ = nullptr;
-  double time_ = 0, dt_ = 0, next_frame_ = 0, wall_ = 0, run_start_ = 0;
-  std::size_t steps_ = 0;
-  int coupling_iterations_ = 0;  // sub-iterations of the last step's strong coupling
-  int coupling_ppe_iterations_ = 0;  // CG iterations of all its pressure solves
-  double coupling_residual_ = 0;  // and its last residual (m/s^2)
-  CouplingShortfall shortfall_;
+  RunClock clock_;
+  double next_frame_ = 0, wall_ = 0, run_start_ = 0;
+  CouplingRecord coupling_;
   int stopped_by_ = 0;
 };
 

@@ -53,7 +53,7 @@ def main():
     parser.add_argument('--limit', type=int, default=120)
     parser.add_argument('--root', default='.')
     args = parser.parse_args()
-    files = sorted(f for d in ('src', 'fluid', 'bodies') for f in glob.glob(f'{args.root}/{d}/*.[ch]pp'))
+    files = sorted(f for d in ('src', 'fluid', 'bodies') for f in glob.glob(f'{args.root}/{d}/**/*.[ch]pp', recursive=True))
     found = [f for path in files for f in long_functions(path, args.limit)]
     for n, path, start, header in sorted(found, reverse=True):
         print(f'{path}:{start}: {n} lines: {header}')

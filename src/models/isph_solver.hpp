@@ -1,0 +1,39 @@
+// ISPH (fluid.model: isph): the projection with the relaxed pressure Poisson equation (fluid/isph.hpp),
+// its step's stages, and the strong coupling's sub-iterations of the pressure solve with the bodies'.
+#pragma once
+#include "fluid_solver.hpp"
+#include "isph.hpp"
+
+namespace flotsam {
+
+template <int Dim>
+class IsphSolver final : public FluidSolver<Dim> {
+ public:
+  explicit IsphSolver(const RunContext<Dim>& run);
+  void assemble() override;
+  void prepare() override;
+  const std::vector<Vec<Dim>>& reaction() const override { return f_.reaction(); }
+  const std::vector<std::int32_t>& reaction_body() const override { return f_.reaction_body(); }
+  const NeighbourList<Dim>& neighbours() const override { return f_.neighbours(); }
+  bool solves_pressure() const override { return true; }
+  SolveReport last_solve() const override { return f_.last_solve(); }
+  double planned_motion() const override { return run_.scene.time.cfl; }
+  std::string planned_motion_text() const override;
+  std::string step_keys() const override { return "a smaller time.cfl or time.max_dt"; }
+  void save(StateArchive& a) const override { f_.save(a); }
+  void restore(const StateArchive& a) override { f_.restore(a); }
+  Isph<Dim>& model() { return f_; }
+  const Isph<Dim>& model() const { return f_; }
+
+ private:
+  void add_time_step_stage();
+  std::string solve_what() const;
+  void add_strong_coupling_stage();
+  void add_pressure_stages();
+  void strong_coupling();
+  void solve_coupled();  // a strong coupling's pressure solve, its CG iterations counted
+  RunContext<Dim> run_;
+  Isph<Dim> f_;
+};
+
+}  // namespace flotsam
