@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -62,6 +63,36 @@ inline std::size_t edit_distance(const std::string& a, const std::string& b) {
   return d[b.size()];
 }
 
+// While one lives on this thread, every key a Map declares is recorded by its path, list indices as
+// "[]" (bodies[].shape): the keys a loader knows, which a test compares with the docs.
+class KeyRecorder {
+ public:
+  KeyRecorder() : previous_(active()) { active() = this; }
+  ~KeyRecorder() { active() = previous_; }
+  KeyRecorder(const KeyRecorder&) = delete;
+  KeyRecorder& operator=(const KeyRecorder&) = delete;
+  const std::set<std::string>& keys() const { return keys_; }
+  static void record(const std::string& path) {
+    if (!active()) return;
+    std::string out;
+    for (std::size_t i = 0; i < path.size(); ++i) {
+      out += path[i];
+      if (path[i] == '[') {
+        while (i + 1 < path.size() && path[i + 1] != ']') ++i;
+      }
+    }
+    active()->keys_.insert(out);
+  }
+
+ private:
+  static KeyRecorder*& active() {
+    static thread_local KeyRecorder* current = nullptr;
+    return current;
+  }
+  KeyRecorder* previous_;
+  std::set<std::string> keys_;
+};
+
 // A mapping whose keys are declared as they are read; finish() rejects every other key.
 class Map {
  public:
@@ -81,6 +112,7 @@ class Map {
   }
   YAML::Node operator[](const std::string& key) {
     allowed_.push_back(key);
+    KeyRecorder::record(path(key));
     return n_[key];
   }
   bool has(const std::string& key) const { return n_[key].IsDefined() && !n_[key].IsNull(); }

@@ -1,7 +1,7 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 add_executable(flotsam_tests main.cpp test_operators.cpp test_neighbours.cpp test_pressure_solvers.cpp
-  test_scene_errors.cpp test_hydrostatic.cpp test_projection_gain.cpp test_dam_break.cpp test_output.cpp test_wcsph.cpp test_buchner.cpp test_bodies.cpp
+  test_scene_errors.cpp test_scene_keys.cpp test_hydrostatic.cpp test_projection_gain.cpp test_dam_break.cpp test_output.cpp test_wcsph.cpp test_buchner.cpp test_bodies.cpp
   test_meshes.cpp test_damping.cpp test_eddy_viscosity.cpp test_passive_solid.cpp test_projected_coupling.cpp test_tank_motion.cpp test_joints.cpp
   test_absorber.cpp test_obstacles.cpp test_symmetric_product.cpp test_quasi_newton.cpp
   test_coarse_cholesky.cpp test_validation.cpp test_study.cpp test_health.cpp test_checkpoint.cpp test_run_size.cpp test_geometry_checks.cpp)
