@@ -1,12 +1,8 @@
 // Water particles closer than half a spacing are pushed apart and their approach stopped: the collision
-// model of the MPS method (Koshizuka, Nobe & Oka 1998), for the pairs the pressure cannot part. The
-// kernel's gradient vanishes as two particles meet (grad W = F(r) x_ij -> 0), and the corrected
-// difference form of the pressure gradient exerts nothing between particles of one pressure, so two to
-// four particles squeezed together between solids stayed one clump at up to twice the water's density
-// (a box landing on the floor, water walled in between a stone and a wall). Such a clump then took the
-// pressure that would have parted it all at once: 4.4e5 Pa for three particles at one point in the
-// floor under a landed box, 3.1e4 N on the 2D flood's stone (docs/stability.md). Surface water (spray,
-// a jet's tip) is left alone: it has room, and its meetings are the splash's own.
+// model of the MPS method (Koshizuka, Nobe & Oka 1998), for the pairs the pressure cannot part (the
+// kernel's gradient vanishes as two particles meet, and the corrected pressure gradient exerts nothing
+// between particles of one pressure; what clumps did without it: docs/stability.md, "A clump of water").
+// Surface water (spray, a jet's tip) is left alone: it has room, and its meetings are the splash's own.
 #pragma once
 #include <cstddef>
 #include <cstdint>

@@ -4,8 +4,7 @@
 // and attribute is made before the first frame; from then on datasets only grow and take values, and
 // HDF5 orders its writes so that the file on disk is whole at every moment. A run killed at any point
 // leaves a file that opens with SWMR reading (h5py: swmr=True), holding every frame flushed before it;
-// `flotsam unlock` clears the writer's mark so that any reader opens it. (Frames as groups of their
-// own, the first layout, left 2 of 300 files unreadable when killed during writes: docs/reliability.md.)
+// `flotsam unlock` clears the writer's mark so that any reader opens it (the kill tests: docs/reliability.md).
 #pragma once
 #include <array>
 #include <memory>
