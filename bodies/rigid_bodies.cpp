@@ -638,11 +638,7 @@ void RigidBodies<Dim>::save(StateArchive& a) const {
   }
   a.put("bodies/state", std::move(v)), a.put("bodies/contact_by_body", std::move(contacts));
   a.put_integers("bodies/held_and_contacts", std::move(flags));
-  a.put("bodies/trial", trial_), a.put("bodies/residual", residual_), a.put("bodies/best_trial", best_trial_);
-  a.put("bodies/x_tilde", x_tilde_), a.put("bodies/next_trial", next_trial_);
-  a.put("bodies/scalars", std::vector<double>{contact_work_, best_residual_});
-  a.put_integers("bodies/counters", std::vector<std::int64_t>{iteration_, static_cast<std::int64_t>(worst_)});
-  quasi_newton_.save(a, "bodies/quasi_newton");
+  a.put("bodies/contact_work", contact_work_);
   if (world_) world_->save(a);
 }
 
@@ -674,13 +670,7 @@ void RigidBodies<Dim>::restore(const StateArchive& a) {
       c += 3;
     }
   }
-  a.get("bodies/trial", trial_), a.get("bodies/residual", residual_), a.get("bodies/best_trial", best_trial_);
-  a.get("bodies/x_tilde", x_tilde_), a.get("bodies/next_trial", next_trial_);
-  const auto& scalars = a.reals("bodies/scalars");
-  contact_work_ = scalars.at(0), best_residual_ = scalars.at(1);
-  const auto& counters = a.integers("bodies/counters");
-  iteration_ = static_cast<int>(counters.at(0)), worst_ = static_cast<std::size_t>(counters.at(1));
-  quasi_newton_.restore(a, "bodies/quasi_newton");
+  contact_work_ = a.real("bodies/contact_work");
   if (world_) world_->restore(a);
 }
 
@@ -690,64 +680,21 @@ bool RigidBodies<Dim>::any_strong() const {
 }
 
 template <int Dim>
-void RigidBodies<Dim>::start_iterations() {
-  iteration_ = 0;
-  quasi_newton_.start_step();
-  // The coupling changes little from one step to the next: the quasi-Newton model keeps the secant pairs
-  // of the last steps (floating_box_2d: 2.59 sub-iterations a step instead of Aitken's 4.22).
+Vec3 RigidBodies<Dim>::implied_acceleration(std::size_t b) const {
+  const auto& body = bodies_[b];
+  return predicted_acceleration(body, gravity_, body.force, body.torque);
 }
 
 template <int Dim>
-double RigidBodies<Dim>::relax(Particles<Dim>& p) {
-  // The unknowns, stacked per body: (a, alpha * gyration), all in m/s^2; zero for bodies that are not
-  // strongly coupled (their trial and predicted accelerations are both what they are).
-  const std::size_t nb = bodies_.size();
-  trial_.setZero(6 * nb), residual_.setZero(6 * nb);
-  double largest = 0;
-  for (std::size_t b = 0; b < nb; ++b) {
-    const auto& body = bodies_[b];
-    if (!body.strong) continue;
-    const Vec3 a = predicted_acceleration(body, gravity_, body.force, body.torque),
-               alpha = predicted_angular_acceleration(body, gravity_, body.force, body.torque);
-    const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
-    trial_.segment<3>(6 * b) = body.acceleration, trial_.segment<3>(6 * b + 3) = body.angular_acceleration * gyration;
-    residual_.segment<3>(6 * b) = a - body.acceleration;
-    residual_.segment<3>(6 * b + 3) = (alpha - body.angular_acceleration) * gyration;
-    const double r = residual_.segment<6>(6 * b).cwiseAbs().maxCoeff();
-    if (r > largest) largest = r, worst_ = b;
-  }
-  if (iteration_ == 0 || largest < best_residual_) best_residual_ = largest, best_trial_ = trial_;
-  if (weight_.size() != trial_.size()) {  // the mass-weighted norm of the quasi-Newton update
-    double heaviest = 0;
-    for (const auto& body : bodies_) heaviest = std::max(heaviest, body.mass);
-    weight_.resize(trial_.size());
-    for (std::size_t b = 0; b < nb; ++b) weight_.segment<6>(6 * b).setConstant(bodies_[b].mass / heaviest);
-  }
-  ++iteration_;
-  x_tilde_ = trial_ + residual_;
-  quasi_newton_.next(trial_, x_tilde_, weight_, next_trial_);
-  trial_.swap(next_trial_);
-  give_trial(p);
-  return largest;
+Vec3 RigidBodies<Dim>::implied_angular_acceleration(std::size_t b) const {
+  const auto& body = bodies_[b];
+  return predicted_angular_acceleration(body, gravity_, body.force, body.torque);
 }
 
 template <int Dim>
-double RigidBodies<Dim>::restore_best(Particles<Dim>& p) {
-  trial_ = best_trial_;
-  give_trial(p);
-  return best_residual_;
-}
-
-template <int Dim>
-void RigidBodies<Dim>::give_trial(Particles<Dim>& p) {
-  for (std::size_t b = 0; b < bodies_.size(); ++b) {
-    auto& body = bodies_[b];
-    if (!body.strong) continue;
-    const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
-    body.acceleration = trial_.segment<3>(6 * b);
-    body.angular_acceleration = trial_.segment<3>(6 * b + 3) / gyration;
-  }
-  set_particle_accelerations(p);
+void RigidBodies<Dim>::set_acceleration(std::size_t b, const Vec3& a, const Vec3& alpha) {
+  bodies_[b].acceleration = a;
+  bodies_[b].angular_acceleration = alpha;
 }
 
 template <int Dim>

@@ -14,7 +14,6 @@
 
 #include "bullet_world.hpp"
 #include "coupling_model.hpp"
-#include "interface_quasi_newton.hpp"
 #include "neighbour_list.hpp"
 #include "passive_solid.hpp"
 #include "particles.hpp"
@@ -125,9 +124,8 @@ class RigidBodies {
   void gather_projected_wrench(const Particles<Dim>& p, double dt);
   bool any_projected() const;
 
-  // A checkpoint: each body's state and last wrench, accelerations and contacts, the coupling's
-  // iterates and quasi-Newton pairs, and the Bullet world (BulletWorld::save). restore() into bodies
-  // built from the same scene, after the particles.
+  // A checkpoint: each body's state and last wrench, accelerations and contacts, and the Bullet world
+  // (BulletWorld::save). restore() into bodies built from the same scene, after the particles.
   void save(StateArchive& a) const;
   void restore(const StateArchive& a);
 
@@ -137,17 +135,15 @@ class RigidBodies {
   void move_tank(const Vec<Dim>& c, const Vec<Dim>& d, const Eigen::Matrix<double, Dim, Dim>& R, bool teleport = false);
   bool any_passive() const;
 
-  // Strong coupling, one sub-iteration: the accelerations that the last wrench (with the contacts the
-  // bodies are expected to keep) implies, against the trial ones; returns the largest residual, m/s^2
-  // (angular accelerations times the body's radius of gyration). The trial accelerations are then
-  // updated by interface quasi-Newton (interface_quasi_newton.hpp) and given to the body particles.
-  bool any_strong() const;
-  void start_iterations();
-  double relax(Particles<Dim>& p);
-  std::size_t worst() const { return worst_; }  // the body of the largest residual in the last relax()
-  // The trial of the smallest residual of this step's sub-iterations given to the bodies again (for a
-  // step that reached the limit: its wrench is then solved once more); returns that residual.
-  double restore_best(Particles<Dim>& p);
+  bool any_strong() const;  // strongly coupled shells (models/couplings/strong_coupling.hpp iterates them)
+  // The accelerations that the last wrench (with the contacts the body is expected to keep, its joint,
+  // or its hold) implies for body b.
+  Vec3 implied_acceleration(std::size_t b) const;
+  Vec3 implied_angular_acceleration(std::size_t b) const;
+  // The accelerations the pressure solve sees body b with (a strong coupling's trial), then given to
+  // the body particles by set_particle_accelerations.
+  void set_acceleration(std::size_t b, const Vec3& a, const Vec3& alpha);
+  void set_particle_accelerations(Particles<Dim>& p) const;
 
   const std::vector<RigidBody<Dim>>& bodies() const { return bodies_; }
   // Mechanical energy of body b (J; 2D: of its depth): kinetic, of translation and rotation, gravity's
@@ -171,17 +167,7 @@ class RigidBodies {
   std::vector<std::size_t> of_bullet_;               // Bullet's body index -> the body's index here
   std::vector<Vec3> scratch_contacts_;               // per Bullet body
   std::vector<std::uint8_t> suspect_;                // per particle: water keep_water_out measures
-  // The trial accelerations and residuals, stacked (a, alpha * gyration) per body, the step's best
-  // trial, and the weights (body masses) of the quasi-Newton update's norm; the map's output and the
-  // next trial
-  Eigen::VectorXd trial_, residual_, best_trial_, weight_, x_tilde_, next_trial_;
-  InterfaceQuasiNewton quasi_newton_;
   double contact_work_ = 0;
-  double best_residual_ = 0;
-  int iteration_ = 0;
-  std::size_t worst_ = 0;
-  void give_trial(Particles<Dim>& p);  // the trial accelerations to the bodies and their particles
-  void set_particle_accelerations(Particles<Dim>& p) const;
 };
 
 }  // namespace flotsam

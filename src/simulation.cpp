@@ -1,6 +1,7 @@
 #include "simulation.hpp"
 
 #include "body_inputs.hpp"
+#include "coupling.hpp"
 #include "isph_solver.hpp"
 
 #include "stop_request.hpp"
@@ -198,6 +199,7 @@ Isph<Dim>* Simulation<Dim>::isph() {
 // The model fluid.model names, its stages assembled, and its state of frame 0.
 template <int Dim>
 void Simulation<Dim>::build_fluid() {
+  couplings_ = make_couplings<Dim>(run_context());
   fluid_ = make_fluid_solver<Dim>(run_context());
   stages_.clear();
   fluid_->assemble();
@@ -213,6 +215,7 @@ RunContext<Dim> Simulation<Dim>::run_context() {
           bodies_.get(),
           clock_,
           coupling_,
+          &couplings_,
           [this](std::string name, std::string what, std::function<void()> run) {
             add_stage(std::move(name), std::move(what), std::move(run));
           },
@@ -283,17 +286,12 @@ void Simulation<Dim>::add_stage(std::string name, std::string what, std::functio
   stages_.push_back({std::move(name), std::move(what), std::move(run)});
 }
 
+// The couplings' stages after the fluid's step, then the Bullet world's: the boundary particles' wrench,
+// Bullet's step, and water kept out of the bodies.
 template <int Dim>
 void Simulation<Dim>::add_body_stages(const std::string& wrench_what) {
-  if (bodies_->any_passive())
-    add_stage("passive_solid",
-              "Koshizuka-Oka: the solid particles' projected velocities made rigid (seed 000 eq. (2), with the "
-              "inertia tensor in 3D), the bodies moved, their particles placed",
-              [this] { bodies_->move_passive_solids(particles_, clock_.dt); });
+  for (const auto& c : couplings_) c->add_wrench_stages(*fluid_);
   if (!bodies_->has_bullet()) return;
-  if (bodies_->any_projected())
-    add_stage("projected_wrench", "the projection's change of the rigid particles' velocities beyond gravity, summed per body",
-              [this] { bodies_->gather_projected_wrench(particles_, clock_.dt); });
   add_stage("body_wrench", wrench_what,
             [this] { bodies_->gather_wrench(particles_, fluid_->reaction(), fluid_->reaction_body()); });
   add_stage("bullet_step",
@@ -759,6 +757,7 @@ void Simulation<Dim>::save(StateArchive& a) const {
   particles_.save(a);
   fluid_->save(a);
   if (bodies_) bodies_->save(a);
+  for (const auto& c : couplings_) c->save(a);
   validation_.save(a);
 }
 
@@ -778,6 +777,7 @@ void Simulation<Dim>::restore(const StateArchive& a) {
   particles_.restore(a);
   fluid_->restore(a);
   if (bodies_) bodies_->restore(a);
+  for (const auto& c : couplings_) c->restore(a);
   validation_.restore(a);
 }
 

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "damping_zone.hpp"
+#include "coupling.hpp"
 #include "fluid_solver.hpp"
 #include "isph.hpp"
 #include "rigid_bodies.hpp"
@@ -136,6 +137,7 @@ class Simulation {
   Kernel<Dim> kernel_;
   Particles<Dim> particles_;
   std::unique_ptr<FluidSolver<Dim>> fluid_;
+  std::vector<std::unique_ptr<Coupling<Dim>>> couplings_;  // the bodies' couplings, in stage order
   std::unique_ptr<RigidBodies<Dim>> bodies_;
   std::vector<DampingZone<Dim>> damping_zones_;
   TankMotion<Dim> tank_motion_;  // the tank's prescribed motion, if any

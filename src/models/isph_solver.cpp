@@ -1,5 +1,7 @@
 #include "isph_solver.hpp"
 
+#include "coupling.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -72,8 +74,9 @@ void IsphSolver<Dim>::assemble() {
   run.add_stage("predictor",
                 f.parameters().smagorinsky > 0 ? "u* = u + dt (div((nu + nu_t) grad u) + g)" : "u* = u + dt (nu lap u + g)",
                 [&f, &run] { f.predictor(run.clock.dt); });
-  if (run.bodies && run.bodies->any_strong()) add_strong_coupling_stage();
-  else add_pressure_stages();
+  bool solved = false;  // by a coupling that solves the pressure with its bodies
+  for (const auto& c : *run.couplings) solved = c->add_pressure_solve(f, solve_what()) || solved;
+  if (!solved) add_pressure_stages();
   run.add_stage("corrector", "u = u* - dt grad P / rho0; x += dt u; clock advanced", [&f, &run] {
     f.corrector(run.clock.dt);
     run.clock.time += run.clock.dt;
@@ -122,64 +125,6 @@ void IsphSolver<Dim>::add_pressure_stages() {
                      : "seed 000 eq. (1), one row per interior water and wetted wall particle",
                  [this] { f_.pressure_poisson_assembly(run_.clock.dt); });
   run_.add_stage("pressure_poisson_solve", solve_what(), [&f] { f.pressure_poisson_solve(); });
-}
-
-// The body's acceleration enters the pressure solve through its particles' wall condition, and the
-// pressure sets the body's acceleration: iterate the two to agreement within the step (an explicit
-// hand-off is unstable once the added mass exceeds the body's mass).
-template <int Dim>
-void IsphSolver<Dim>::add_strong_coupling_stage() {
-  run_.add_stage("strong_coupling",
-                 "sub-iterations: PPE (seed 000 eq. (1)) assembled and solved with the bodies' trial accelerations, "
-                 "fluid wrench, quasi-Newton update (IQN-ILS with the last steps' pairs), until the accelerations agree; " +
-                     solve_what(),
-                 [this] { strong_coupling(); });
-}
-
-template <int Dim>
-void IsphSolver<Dim>::strong_coupling() {
-  RigidBodies<Dim>& bodies = *run_.bodies;
-  CouplingRecord& record = run_.coupling;
-  bodies.start_iterations();
-  record.ppe_iterations = 0;
-  // in units of |g|; without gravity, of the standard gravity (a zero tolerance never converges)
-  const double g = f_.parameters().gravity.norm();
-  const double tolerance = run_.scene.coupling_tolerance * (g > 0 ? g : 9.80665);
-  for (int k = 0;; ++k) {
-    // the matrix depends on the positions only: assembled once, then the body rows' sources
-    if (k == 0) f_.pressure_poisson_assembly(run_.clock.dt);
-    else f_.pressure_poisson_update_bodies();
-    solve_coupled();
-    f_.pressure_reactions();  // the water's own pressure acceleration once, in the corrector
-    bodies.gather_wrench(run_.particles, f_.reaction(), f_.reaction_body());
-    const double residual = bodies.relax(run_.particles);
-    record.iterations = k + 1;
-    record.residual = residual;
-    if (residual <= tolerance) break;
-    if (!std::isfinite(residual))
-      throw std::runtime_error(fmt::format(
-          "strong coupling diverged at t = {:.6g} s: body '{}' has a non-finite acceleration residual after {} "
-          "sub-iterations; use coupling: bullet-explicit for it, or a finer fluid.spacing",
-          run_.clock.time, bodies.bodies()[bodies.worst()].input.name, k + 1));
-    if (k + 1 >= run_.scene.coupling_iterations) {
-      // The step goes on with its best iterate, its pressure solved again, as implicit coupling codes go
-      // on at their limit, and the run says so at the end (docs/methods.md, "Rigid bodies").
-      const double best = bodies.restore_best(run_.particles);
-      f_.pressure_poisson_update_bodies();
-      solve_coupled();
-      f_.pressure_reactions();
-      bodies.gather_wrench(run_.particles, f_.reaction(), f_.reaction_body());
-      record.residual = best;
-      record.shortfall.add(run_.clock.time, best, bodies.bodies()[bodies.worst()].input.name);
-      break;
-    }
-  }
-}
-
-template <int Dim>
-void IsphSolver<Dim>::solve_coupled() {
-  f_.pressure_poisson_solve();
-  run_.coupling.ppe_iterations += f_.last_solve().iterations;
 }
 
 template class IsphSolver<2>;

@@ -1,5 +1,5 @@
-// ISPH (fluid.model: isph): the projection with the relaxed pressure Poisson equation (fluid/isph.hpp),
-// its step's stages, and the strong coupling's sub-iterations of the pressure solve with the bodies'.
+// ISPH (fluid.model: isph): the projection with the relaxed pressure Poisson equation (fluid/isph.hpp)
+// and its step's stages; a coupling may solve the pressure with its bodies (coupling.hpp).
 #pragma once
 #include "fluid_solver.hpp"
 #include "isph.hpp"
@@ -28,10 +28,7 @@ class IsphSolver final : public FluidSolver<Dim> {
  private:
   void add_time_step_stage();
   std::string solve_what() const;
-  void add_strong_coupling_stage();
   void add_pressure_stages();
-  void strong_coupling();
-  void solve_coupled();  // a strong coupling's pressure solve, its CG iterations counted
   RunContext<Dim> run_;
   Isph<Dim> f_;
 };

@@ -3,6 +3,8 @@
 #pragma once
 #include <cstddef>
 #include <functional>
+#include <memory>
+#include <vector>
 #include <string>
 
 #include "kernel.hpp"
@@ -38,6 +40,9 @@ struct CouplingRecord {
 };
 
 template <int Dim>
+class Coupling;
+
+template <int Dim>
 struct RunContext {
   using Stage = std::function<void()>;
   const Scene& scene;
@@ -46,6 +51,7 @@ struct RunContext {
   RigidBodies<Dim>* bodies;  // null without bodies
   RunClock& clock;
   CouplingRecord& coupling;
+  const std::vector<std::unique_ptr<Coupling<Dim>>>* couplings;  // the bodies' (coupling.hpp), in stage order
   std::function<void(std::string name, std::string what, Stage run)> add_stage;
   // The run's own stages, at the places a model puts them in its step (simulation.cpp says what each does)
   std::function<void(std::string name, double position_offset, double rate_offset)> add_tank_stage;
