@@ -35,6 +35,7 @@ void print_plan(const Simulation<Dim>& sim) {
     fmt::print("tank: [{:.6g}] m, the scene's [{:.6g}] m rounded to whole spacings of {:.6g} m\n",
                fmt::join(sim.tank_size().data(), sim.tank_size().data() + Dim, ", "), fmt::join(scene_size, ", "),
                sim.scene().fluid.spacing);
+  if (const std::string plan = sim.fluid().plan(); !plan.empty()) fmt::print("{}\n", plan);
   fmt::print("particles: {} water, {} wall, {} body (shells and obstacles), {} solid (koshizuka-oka), {} rigid (bodies "
              "solved in the projection) ({} in all); h = {:.6g} m\n",
              p.count(ParticleKind::water), p.count(ParticleKind::wall), p.count(ParticleKind::body),

@@ -976,44 +976,14 @@ void check_containers(const Context& c, Map& top, Scene& s) {
   }
 }
 
-// The reference speed of sound: ten times the largest speed expected, that of a fall through the
-// water's height, sqrt(2 |g| H) (seed 001; the density then varies by about 1 %), or a body's at the start.
-void default_sound_speed(const Context& c, Map& top, Scene& s) {
-  const int dim = s.dimension;
-  if (s.fluid.wcsph.sound_speed == 0) {
-    double g2 = 0;
-    for (double v : s.gravity) g2 += v * v;
-    const double g = std::sqrt(g2);
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    double container_height = 0;  // water in a container may fall from its rim to its floor
-    for (const auto& b : s.water) {
-      if (!b.container.empty()) {
-        for (const auto& body : s.bodies)
-          if (const auto* box = std::get_if<ContainerSpec>(&body.shape); box && body.name == b.container)
-            container_height = std::max(container_height, box->inner[dim - 1]);
-        continue;
-      }
-      double a = 0, z = 0;  // the box's extent along -g
-      for (int d = 0; d < dim; ++d) {
-        const double u = g > 0 ? -s.gravity[d] / g : 0;
-        a += u * (u > 0 ? b.min[d] : b.max[d]);
-        z += u * (u > 0 ? b.max[d] : b.min[d]);
-      }
-      lo = std::min(lo, a), hi = std::max(hi, z);
-    }
-    const double H = std::max({hi - lo, container_height, s.fluid.spacing});
-    // a body thrown in faster than that sets the speed (the 10 m/s impact of scenes/stability/)
-    double fastest = g > 0 ? std::sqrt(2 * g * H) : 0.0;
-    for (const auto& body : s.bodies) {
-      double v2 = 0;
-      for (double v : body.velocity) v2 += v * v;
-      fastest = std::max(fastest, std::sqrt(v2));
-    }
-    // without gravity or a moving body there is no default; only a WCSPH run needs one (ISPH keeps 0, unused)
-    if (fastest > 0) s.fluid.wcsph.sound_speed = 10 * fastest;
-    else if (s.fluid.model == FluidModel::wcsph)
-      fail(c, top.node(), "fluid.wcsph.sound_speed", "no gravity to set a default from: give the sound speed (m/s)");
-  }
+// A WCSPH scene must give its sound speed where the run cannot derive one (models/wcsph_solver.cpp,
+// reference_sound_speed): without gravity and without a moving body.
+void require_sound_speed(const Context& c, Map& top, const Scene& s) {
+  if (s.fluid.model != FluidModel::wcsph || s.fluid.wcsph.sound_speed > 0) return;
+  const auto moving = [](const BodySpec& b) { return std::any_of(b.velocity.begin(), b.velocity.end(), [](double v) { return v != 0; }); };
+  const bool gravity = std::any_of(s.gravity.begin(), s.gravity.end(), [](double v) { return v != 0; });
+  if (!gravity && std::none_of(s.bodies.begin(), s.bodies.end(), moving))
+    fail(c, top.node(), "fluid.wcsph.sound_speed", "no gravity to set a default from: give the sound speed (m/s)");
 }
 
 // Pressure, water-level, force and contact probes.
@@ -1175,7 +1145,7 @@ Scene parse(const YAML::Node& root, const Context& c) {
   read_obstacles(c, top, s);
   check_overlap_names(c, top.node(), s);
   check_containers(c, top, s);
-  default_sound_speed(c, top, s);
+  require_sound_speed(c, top, s);
   read_probes(c, top, s);
   read_damping_zones(c, top, s);
   read_validation(c, top, s);
@@ -1303,7 +1273,7 @@ void emit_fluid(YAML::Emitter& e, const Scene& s) {
   e << YAML::Key << "max_iterations" << YAML::Value << s.fluid.pressure_poisson.max_iterations;
   e << YAML::EndMap;
   e << YAML::Key << "wcsph" << YAML::Value << YAML::BeginMap;
-  if (s.fluid.wcsph.sound_speed > 0)  // 0: an ISPH scene without gravity, which has no default
+  if (s.fluid.wcsph.sound_speed > 0)  // 0: the run's default (models/wcsph_solver.cpp)
     e << YAML::Key << "sound_speed" << YAML::Value << s.fluid.wcsph.sound_speed;
   e << YAML::Key << "artificial_viscosity" << YAML::Value << s.fluid.wcsph.artificial_viscosity;
   e << YAML::Key << "density_diffusion" << YAML::Value << name(s.fluid.wcsph.density_diffusion);

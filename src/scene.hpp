@@ -208,7 +208,7 @@ struct Scene {
     double smagorinsky_constant = 0.12;    // C_s
     PressurePoisson pressure_poisson;
     struct Wcsph {
-      double sound_speed = 0;           // c0, m/s; resolved to 10 sqrt(2 |g| H) when not given
+      double sound_speed = 0;           // c0, m/s; 0: the run derives it (reference_sound_speed)
       double artificial_viscosity = 0;  // Monaghan's alpha; 0: off
       // without any, a dam break gained energy (docs/stability.md)
       DensityDiffusionTerm density_diffusion = DensityDiffusionTerm::antuono;

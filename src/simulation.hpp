@@ -38,6 +38,7 @@ class Simulation {
   const Particles<Dim>& particles() const { return particles_; }
   // The incompressible model (null for a WCSPH scene), for diagnostics between steps
   // (Isph::projection_energy_gain, the pressure system's pins, the coarse solve's fallbacks).
+  const FluidSolver<Dim>& fluid() const { return *fluid_; }
   const Isph<Dim>* isph() const;
   Isph<Dim>* isph();
   const RigidBodies<Dim>* bodies() const { return bodies_.get(); }  // null without bodies

@@ -8,6 +8,7 @@
 
 #include "scene.hpp"
 #include "scene_error.hpp"
+#include "wcsph_solver.hpp"
 
 using namespace flotsam;
 
@@ -53,7 +54,8 @@ TEST_CASE("a WCSPH scene's sound speed follows a fast body", "[scene]") {
   const Scene s = load_scene_text(std::string(good) + "bodies:\n  - { name: ball, shape: { circle: 0.02 }, density: 1200, "
                                                       "position: [0.3, 0.35], velocity: [0, -10] }\n",
                                   "scene.yaml", {"fluid.model=wcsph"});
-  CHECK(s.fluid.wcsph.sound_speed == Approx(100));
+  CHECK(s.fluid.wcsph.sound_speed == 0);  // the run's to derive
+  CHECK(reference_sound_speed(s) == Approx(100));
 }
 
 TEST_CASE("scene errors name file, line, column and key", "[scene]") {
@@ -122,7 +124,8 @@ TEST_CASE("scene errors name file, line, column and key", "[scene]") {
 TEST_CASE("a WCSPH scene resolves its sound speed and time-step factor", "[scene]") {
   const Scene s = load_scene_text(good, "scene.yaml", {"fluid.model=wcsph"});
   // 10 sqrt(2 g H) with the water's height H = 0.2 m
-  CHECK(s.fluid.wcsph.sound_speed == Approx(10 * std::sqrt(2 * 9.81 * 0.2)));
+  CHECK(reference_sound_speed(s) == Approx(10 * std::sqrt(2 * 9.81 * 0.2)));
+  CHECK(reference_sound_speed(load_scene_text(good, "scene.yaml", {"fluid.model=wcsph", "fluid.wcsph.sound_speed=50"})) == 50);
   CHECK(s.fluid.wcsph.cfl == 0.4);
   CHECK(s.time.cfl == 0.2);  // the incompressible model's, untouched
   CHECK(s.fluid.wcsph.density_diffusion == DensityDiffusionTerm::antuono);  // without it a dam break gained energy
@@ -148,7 +151,7 @@ TEST_CASE("a scene without gravity: the sound speed only where WCSPH needs it", 
   using Catch::Matchers::Contains;
   const std::string isph = replace(good, "time:", "gravity: [0, 0]\ntime:");
   const Scene s = load_scene_text(isph, "scene.yaml");
-  CHECK(s.fluid.wcsph.sound_speed == 0);
+  CHECK(reference_sound_speed(s) == 0);
   CHECK(to_yaml(load_scene_text(to_yaml(s), "resolved.yaml")) == to_yaml(s));
   CHECK_THAT(error_of(replace(isph, "model: isph", "model: wcsph")),
              Contains("fluid.wcsph.sound_speed: no gravity to set a default from"));

@@ -35,6 +35,8 @@ class FluidSolver {
   virtual double planned_motion() const = 0;
   virtual std::string planned_motion_text() const = 0;
   virtual std::string step_keys() const = 0;
+  // What the run's plan says of it beyond the scene (a derived default), or nothing.
+  virtual std::string plan() const { return {}; }
   virtual void save(StateArchive& a) const = 0;
   virtual void restore(const StateArchive& a) = 0;
 };

@@ -1,9 +1,47 @@
 #include "wcsph_solver.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace flotsam {
+
+double reference_sound_speed(const Scene& s) {
+  if (s.fluid.wcsph.sound_speed > 0) return s.fluid.wcsph.sound_speed;
+  const int dim = s.dimension;
+  double g2 = 0;
+  for (double v : s.gravity) g2 += v * v;
+  const double g = std::sqrt(g2);
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  double container_height = 0;  // water in a container may fall from its rim to its floor
+  for (const auto& b : s.water) {
+    if (!b.container.empty()) {
+      for (const auto& body : s.bodies)
+        if (const auto* box = std::get_if<ContainerSpec>(&body.shape); box && body.name == b.container)
+          container_height = std::max(container_height, box->inner[dim - 1]);
+      continue;
+    }
+    double a = 0, z = 0;  // the box's extent along -g
+    for (int d = 0; d < dim; ++d) {
+      const double u = g > 0 ? -s.gravity[d] / g : 0;
+      a += u * (u > 0 ? b.min[d] : b.max[d]);
+      z += u * (u > 0 ? b.max[d] : b.min[d]);
+    }
+    lo = std::min(lo, a), hi = std::max(hi, z);
+  }
+  const double H = std::max({hi - lo, container_height, s.fluid.spacing});
+  // a body thrown in faster than that sets the speed (the 10 m/s impact of scenes/stability/)
+  double fastest = g > 0 ? std::sqrt(2 * g * H) : 0.0;
+  for (const auto& body : s.bodies) {
+    double v2 = 0;
+    for (double v : body.velocity) v2 += v * v;
+    fastest = std::max(fastest, std::sqrt(v2));
+  }
+  return 10 * fastest;
+}
 
 namespace {
 template <int Dim>
@@ -13,7 +51,7 @@ WcsphParameters<Dim> wcsph_parameters(const RunContext<Dim>& run) {
   if (run.bodies && (run.bodies->any_passive() || run.bodies->any_projected()))
     throw std::runtime_error("the koshizuka-oka coupling and a body solved in the projection need fluid.model: isph");
   WcsphParameters<Dim> par;
-  par.eos = {scene.fluid.density, scene.fluid.wcsph.sound_speed, 7.0};
+  par.eos = {scene.fluid.density, reference_sound_speed(scene), 7.0};
   par.nu = scene.fluid.viscosity;
   for (int d = 0; d < Dim; ++d) par.gravity[d] = scene.gravity[d];
   par.artificial_viscosity = scene.fluid.wcsph.artificial_viscosity;
@@ -32,6 +70,13 @@ WcsphParameters<Dim> wcsph_parameters(const RunContext<Dim>& run) {
 template <int Dim>
 WcsphSolver<Dim>::WcsphSolver(const RunContext<Dim>& run)
     : run_(run), f_(run.particles, run.kernel, wcsph_parameters(run), run.scene.fluid.neighbour_skin * run.kernel.h()) {}
+
+template <int Dim>
+std::string WcsphSolver<Dim>::plan() const {
+  if (run_.scene.fluid.wcsph.sound_speed > 0) return {};
+  return fmt::format("wcsph: sound speed c0 = {:.6g} m/s (the default: 10 times the fastest expected speed, "
+                     "sqrt(2 |g| H) or a body's; fluid.wcsph.sound_speed sets it)", reference_sound_speed(run_.scene));
+}
 
 template <int Dim>
 void WcsphSolver<Dim>::prepare() {

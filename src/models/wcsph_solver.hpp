@@ -6,6 +6,11 @@
 
 namespace flotsam {
 
+// The reference speed of sound c0 (m/s): the scene's, or ten times the largest speed expected, that of a
+// fall through the water's height, sqrt(2 |g| H) (seed 001; the density then varies by about 1 %), or a
+// body's at the start; 0 where neither gives one (the loader then asks WCSPH scenes for it).
+double reference_sound_speed(const Scene& s);
+
 template <int Dim>
 class WcsphSolver final : public FluidSolver<Dim> {
  public:
@@ -19,6 +24,7 @@ class WcsphSolver final : public FluidSolver<Dim> {
   double planned_motion() const override { return 0.5 * run_.scene.fluid.wcsph.cfl; }
   std::string planned_motion_text() const override { return "at most"; }
   std::string step_keys() const override { return "a smaller fluid.wcsph.cfl or time.max_dt"; }
+  std::string plan() const override;
   void save(StateArchive& a) const override { f_.save(a); }
   void restore(const StateArchive& a) override { f_.restore(a); }
 
