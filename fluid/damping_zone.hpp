@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "particles.hpp"
+#include "parallel.hpp"
 
 namespace flotsam {
 
@@ -33,13 +34,12 @@ struct DampingZone {
 template <int Dim>
 void damp_waves(Particles<Dim>& p, const std::vector<DampingZone<Dim>>& zones, double dt) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p.kind[i] != ParticleKind::water) continue;
+  for_each_particle(n, [&](std::ptrdiff_t i) {
+    if (p.kind[i] != ParticleKind::water) return;
     double f = 1;
     for (const auto& z : zones) f *= z.factor(p.position[i], dt);
     if (f < 1) p.velocity[i] *= f;
-  }
+  });
 }
 
 }  // namespace flotsam

@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "kernel_pairs.hpp"
+#include "parallel.hpp"
 #include "particles.hpp"
 
 namespace flotsam {
@@ -26,11 +27,9 @@ double smagorinsky_viscosity(const Particles<Dim>& p, const KernelPairs<Dim>& pa
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   nu_t.resize(n);
   const double l2 = (cs * dx) * (cs * dx);
-  double largest = 0;
-#pragma omp parallel for schedule(static) reduction(max : largest)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+  return max_over_particles(n, 0.0, [&](std::ptrdiff_t i) {
     nu_t[i] = 0;
-    if (p.kind[i] != ParticleKind::water) continue;
+    if (p.kind[i] != ParticleKind::water) return 0.0;
     Eigen::Matrix<double, Dim, Dim> grad_u = Eigen::Matrix<double, Dim, Dim>::Zero();
     const Vec<Dim>& ui = p.velocity[i];
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double F, double) {
@@ -39,9 +38,8 @@ double smagorinsky_viscosity(const Particles<Dim>& p, const KernelPairs<Dim>& pa
     grad_u = p.volume * grad_u * correction[i].transpose();  // row a: grad of u_a, corrected
     const Eigen::Matrix<double, Dim, Dim> S = 0.5 * (grad_u + grad_u.transpose());
     nu_t[i] = l2 * std::sqrt(2.0 * S.squaredNorm());
-    largest = std::max(largest, nu_t[i]);
-  }
-  return largest;
+    return nu_t[i];
+  });
 }
 
 }  // namespace flotsam

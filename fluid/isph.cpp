@@ -1,4 +1,5 @@
 #include "isph.hpp"
+#include "parallel.hpp"
 
 #include <fmt/format.h>
 
@@ -85,20 +86,17 @@ void Isph<Dim>::predictor(double dt) {
     reaction_body_.resize(n);
     const double m = p_.mass;
     // dynamic: the bodies' particles, the only ones with work here, sit together in the cell order
-#pragma omp parallel for schedule(dynamic, 256)
-    for (std::ptrdiff_t j = 0; j < n; ++j) {
+    for_each_neighbourhood(n, [&](std::ptrdiff_t j) {
       viscous_reaction_[j] = Vec<Dim>::Zero();
-      if (p_.kind[j] != ParticleKind::body) continue;
+      if (p_.kind[j] != ParticleKind::body) return;
       for_each_pair(p_, pairs_, j, [&](std::uint32_t i, const Vec<Dim>&, double, double, double lap) {
         if (p_.kind[i] != ParticleKind::water) return;
         const double nu = pair_viscosity(p_, par_.nu, eddy(), i, j);  // as i saw it
         viscous_reaction_[j] -= m * nu * lap * (p_.velocity[j] - p_.velocity[i]);
       });
-    }
+    });
   }
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (is_fluid(p_.kind[i])) p_.velocity[i] += dt * p_.acceleration[i];
+  for_each_particle(n, [&](std::ptrdiff_t i) { if (is_fluid(p_.kind[i])) p_.velocity[i] += dt * p_.acceleration[i]; });
 }
 
 template <int Dim>
@@ -138,11 +136,11 @@ void Isph<Dim>::pressure_acceleration() {
   // Kept apart from the particles' acceleration, which still holds the predictor's (the wall rows of the
   // pressure system read u^n = u* - dt a from it when a strong coupling solves again).
   pressure_acceleration_.resize(n);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
+  for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
     if (is_fluid(p_.kind[i]))  // applied in advance(); a solid's particle: over its body's density
       pressure_acceleration_[i] =
           -pressure_gradient(p_, pairs_, kernel_, correction_[i], i, water_only_[i]) / p_.material_density[i];
+  });
   pressure_reactions();
 }
 
@@ -156,17 +154,16 @@ void Isph<Dim>::pressure_reactions() {
     // force meaning (it gave a tenth of the buoyancy of a submerged circle), so this pair of forces is not
     // exactly opposite: docs/methods.md.
     const double m = p_.mass, c = p_.volume / par_.rho0;
-#pragma omp parallel for schedule(dynamic, 256)  // as the viscous reaction's
-    for (std::ptrdiff_t j = 0; j < n; ++j) {
+    for_each_neighbourhood(n, [&](std::ptrdiff_t j) {  // as the viscous reaction's
       reaction_[j] = viscous_reaction_[j];
       reaction_body_[j] = p_.kind[j] == ParticleKind::body ? p_.body[j] : -1;  // not a passive solid's
-      if (p_.kind[j] != ParticleKind::body) continue;
+      if (p_.kind[j] != ParticleKind::body) return;
       const double Pj = p_.pressure[j];
       for_each_pair(p_, pairs_, j, [&](std::uint32_t i, const Vec<Dim>& xji, double, double F, double) {
         if (p_.kind[i] != ParticleKind::water) return;
         reaction_[j] -= m * c * (p_.pressure[i] + Pj) * F * xji;
       });
-    }
+    });
   }
 }
 
@@ -195,9 +192,8 @@ void Isph<Dim>::advance(double dt) {
   };
   contacts_.assign(par_.body_masses.size(), 0);
   if (par_.body_reactions) {
-#pragma omp parallel for schedule(dynamic, 256)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      if (p_.kind[i] != ParticleKind::water || !p_.free_surface[i]) continue;
+    for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
+      if (p_.kind[i] != ParticleKind::water || !p_.free_surface[i]) return;
       const Vec<Dim> u = p_.velocity[i] + dt * pressure_acceleration_[i];  // as the loop below sees it
       std::int32_t counted[4] = {-1, -1, -1, -1};  // the bodies this particle runs into, each once
       for_each_neighbour(p_, neighbours_, i, [&](std::uint32_t j, const Vec<Dim>& xij, double) {
@@ -209,15 +205,14 @@ void Isph<Dim>::advance(double dt) {
         if (k < 4) counted[k] = b;
         std::atomic_ref<std::uint32_t>(contacts_[b]).fetch_add(1, std::memory_order_relaxed);
       });
-    }
+    });
   }
   // A solid's particles (kinds solid and rigid) take the projected velocity too (their body then makes it
   // rigid, or Bullet moves it); being fluid to the projection, they are not walls to the water here.
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (!is_fluid(p_.kind[i])) continue;
+  for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
+    if (!is_fluid(p_.kind[i])) return;
     p_.velocity[i] += dt * pressure_acceleration_[i];
-    if (p_.kind[i] != ParticleKind::water) continue;
+    if (p_.kind[i] != ParticleKind::water) return;
     if (p_.free_surface[i]) {
       // every wall within reach counts: in a corner, both walls' normals (and the corner diagonal)
       for_each_neighbour(p_, neighbours_, i, [&](std::uint32_t j, const Vec<Dim>& xij, double) {
@@ -238,7 +233,7 @@ void Isph<Dim>::advance(double dt) {
       });
     }
     p_.position[i] += dt * p_.velocity[i];
-  }
+  });
 }
 
 template class Isph<2>;

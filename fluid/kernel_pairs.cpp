@@ -1,4 +1,5 @@
 #include "kernel_pairs.hpp"
+#include "parallel.hpp"
 
 #include <cmath>
 
@@ -22,8 +23,7 @@ void KernelPairs<Dim>::build(const Particles<Dim>& p, const NeighbourList<Dim>& 
   }
   const double s2 = nl.support() * nl.support();
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::ptrdiff_t i = 0; i < count; ++i) {
+  for_each_neighbourhood(count, [&](std::ptrdiff_t i) {
     const Vec<Dim>& xi = p.position[i];
     std::size_t c = start_[i];
     for (std::uint32_t j : nl.of(i)) {  // as for_each_neighbour: the same r to the last bit
@@ -36,7 +36,7 @@ void KernelPairs<Dim>::build(const Particles<Dim>& p, const NeighbourList<Dim>& 
       ++c;
     }
     count_[i] = static_cast<std::uint32_t>(c - start_[i]);
-  }
+  });
 }
 
 template class KernelPairs<2>;

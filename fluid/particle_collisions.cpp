@@ -1,4 +1,5 @@
 #include "particle_collisions.hpp"
+#include "parallel.hpp"
 
 #include <cmath>
 
@@ -16,17 +17,16 @@ std::size_t ParticleCollisions<Dim>::apply(Particles<Dim>& p, const NeighbourLis
   auto meets = [&](std::size_t i) {
     return p.kind[i] == ParticleKind::water && (!p.free_surface[i] || fluid_count[i] < trapped);
   };
-  std::size_t pairs = 0;
   // Each particle gathers its own increments from its pairs (every pair in both lists, so both sides
   // agree), in the lists' order: the same on any number of threads.
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : pairs)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+  const std::size_t pairs = count_over_neighbourhoods(n, [&](std::ptrdiff_t i) {
+    std::size_t met = 0;
     move_[i].setZero();
     kick_[i].setZero();
-    if (!meets(i)) continue;
+    if (!meets(i)) return met;
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
       if (j == static_cast<std::uint32_t>(i) || r >= distance || !meets(j)) return;
-      ++pairs;
+      ++met;
       // particles at one point part along the first axis, the lower index towards +x
       const Vec<Dim> e = r > 1e-9 * distance ? Vec<Dim>(xij / r)
                                               : Vec<Dim>((static_cast<std::uint32_t>(i) < j ? 1.0 : -1.0) * Vec<Dim>::Unit(0));
@@ -34,13 +34,13 @@ std::size_t ParticleCollisions<Dim>::apply(Particles<Dim>& p, const NeighbourLis
       const double approach = (p.velocity[i] - p.velocity[j]).dot(e);
       if (approach < 0) kick_[i] -= 0.5 * approach * e;
     });
-  }
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (!meets(i)) continue;
+    return met;
+  });
+  for_each_particle(n, [&](std::ptrdiff_t i) {
+    if (!meets(i)) return;
     p.position[i] += move_[i];
     p.velocity[i] += kick_[i];
-  }
+  });
   return pairs / 2;
 }
 

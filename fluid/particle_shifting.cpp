@@ -1,4 +1,5 @@
 #include "particle_shifting.hpp"
+#include "parallel.hpp"
 
 #include <atomic>
 #include <cmath>
@@ -16,24 +17,21 @@ void ParticleShifting<Dim>::apply(Particles<Dim>& p, const NeighbourList<Dim>& n
   near_surface_.resize(n);
   // The surface zone: free-surface particles and their water neighbours, marked from the surface's side
   // (a tenth of the water): the pairs of fluid particles are in both lists.
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) near_surface_[i] = p.free_surface[i];
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (!p.free_surface[i]) continue;
+  for_each_particle(n, [&](std::ptrdiff_t i) { near_surface_[i] = p.free_surface[i]; });
+  for_each_particle(n, [&](std::ptrdiff_t i) {
+    if (!p.free_surface[i]) return;
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>&, double) {
       if (p.kind[j] == ParticleKind::water) std::atomic_ref<std::uint8_t>(near_surface_[j]).store(1, std::memory_order_relaxed);
     });
-  }
+  });
   const double h = k.h(), w_dx = k.W(dx), cap = par_.max_shift * dx;
   // One pass over the neighbours: the concentration gradient that sets the shift, and the velocity
   // gradient (of the unshifted state) that carries the velocity to the shifted position, u += (grad u) dr.
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+  for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
     shift_[i].setZero();
-    if (p.kind[i] != ParticleKind::water) continue;
+    if (p.kind[i] != ParticleKind::water) return;
     const double speed = p.velocity[i].norm();
-    if (speed == 0) continue;
+    if (speed == 0) return;
     Vec<Dim> gradC = Vec<Dim>::Zero();
     Eigen::Matrix<double, Dim, Dim> grad_u = Eigen::Matrix<double, Dim, Dim>::Zero();
     const Vec<Dim>& ui = p.velocity[i];
@@ -62,13 +60,12 @@ void ParticleShifting<Dim>::apply(Particles<Dim>& p, const NeighbourList<Dim>& n
     if (len > cap) dr *= cap / len;
     shift_[i] = dr;
     p.acceleration[i] = grad_u * dr;  // scratch: the velocity increment
-  }
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p.kind[i] != ParticleKind::water || shift_[i].squaredNorm() == 0) continue;
+  });
+  for_each_particle(n, [&](std::ptrdiff_t i) {
+    if (p.kind[i] != ParticleKind::water || shift_[i].squaredNorm() == 0) return;
     p.velocity[i] += p.acceleration[i];
     p.position[i] += shift_[i];
-  }
+  });
 }
 
 template class ParticleShifting<2>;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "state_archive.hpp"
+#include "parallel.hpp"
 #include "vec.hpp"
 
 namespace flotsam {
@@ -166,8 +167,7 @@ struct Particles {
                       std::vector<T>& scratch) {
     scratch.resize(field.size());
     const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(field.size());
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) scratch[i] = field[order[i]];
+    for_each_particle(n, [&](std::ptrdiff_t i) { scratch[i] = field[order[i]]; });
     field.swap(scratch);
   }
 

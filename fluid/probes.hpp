@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "kernel.hpp"
+#include "parallel.hpp"
 #include "particles.hpp"
 
 namespace flotsam {
@@ -19,15 +20,14 @@ template <int Dim>
 double probe_pressure(const Particles<Dim>& p, const Kernel<Dim>& k, const Vec<Dim>& x) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   const double s2 = k.support() * k.support();
-  double sw = 0, swp = 0;
-#pragma omp parallel for schedule(static) reduction(+ : sw, swp)
-  for (std::ptrdiff_t j = 0; j < n; ++j) {
-    if (p.kind[j] != ParticleKind::water) continue;
+  // s[0]: the kernel weights, s[1]: the weighted pressures
+  const auto [sw, swp] = sums_over_particles<2>(n, [&](std::ptrdiff_t j, double* s) {
+    if (p.kind[j] != ParticleKind::water) return;
     const double r2 = (p.position[j] - x).squaredNorm();
-    if (r2 >= s2) continue;
+    if (r2 >= s2) return;
     const double w = k.W(std::sqrt(r2));
-    sw += w, swp += w * p.pressure[j];
-  }
+    s[0] += w, s[1] += w * p.pressure[j];
+  });
   return sw > 0 ? swp / sw : 0.0;
 }
 

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "kernel.hpp"
+#include "parallel.hpp"
 #include "kernel_pairs.hpp"
 #include "neighbour_list.hpp"
 #include "particles.hpp"
@@ -90,12 +91,11 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
   if (fluid_count) fluid_count->resize(p.size());
   if (correction) correction->resize(p.size());
   if (water_only) water_only->resize(p.size());
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+  for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
     if (!is_fluid(p.kind[i])) {
       if (correction) (*correction)[i] = M::Identity();
       if (water_only) (*water_only)[i] = 0;
-      continue;
+      return;
     }
     M m = M::Zero();
     double sum = self, coupled = self;  // coupled: over what a rigid particle meets in the projection
@@ -140,7 +140,7 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
     }
     if (water_only) (*water_only)[i] = water;
     if (fluid_count) (*fluid_count)[i] = between ? static_cast<std::uint16_t>(std::min(fluid, 65535u)) : 65535;
-  }
+  });
 }
 
 // How many sites of the lattice a particle in a corner of the tank (dx/2 from every wall) has within
@@ -179,10 +179,10 @@ template <int Dim>
 void mark_free_surface(Particles<Dim>& p, double rho0, double beta,
                        const std::vector<std::uint16_t>* fluid_count = nullptr, int trapped = 0) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
+  for_each_particle(n, [&](std::ptrdiff_t i) {
     p.free_surface[i] = is_fluid(p.kind[i]) && (p.density[i] < beta * rho0 ||
                                                 (fluid_count && p.kind[i] == ParticleKind::water && (*fluid_count)[i] < trapped));
+  });
 }
 
 // Predictor acceleration of the water: nu lap(u) + g. Walls enter with their own velocity (no slip).
@@ -204,9 +204,8 @@ template <int Dim>
 void viscous_and_gravity(Particles<Dim>& p, const KernelPairs<Dim>& pairs, double nu, const Vec<Dim>& g,
                          const std::vector<double>* nu_t = nullptr) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (!is_fluid(p.kind[i])) continue;
+  for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
+    if (!is_fluid(p.kind[i])) return;
     Vec<Dim> lap = Vec<Dim>::Zero();
     const Vec<Dim>& ui = p.velocity[i];
     const bool rigid = p.kind[i] == ParticleKind::rigid;
@@ -216,7 +215,7 @@ void viscous_and_gravity(Particles<Dim>& p, const KernelPairs<Dim>& pairs, doubl
     });
     if (is_solid(p.kind[i])) lap *= p.mass / (p.volume * p.material_density[i]);  // rho0 / rho_s
     p.acceleration[i] = lap + g;
-  }
+  });
 }
 
 // The pair term of div(u)_i = sum_j V (u_j - u_i) . grad_i W_ij, with F = F(r_ij).
@@ -289,11 +288,8 @@ inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const KernelPairs<Dim
 template <int Dim>
 double max_water_speed(const Particles<Dim>& p) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  double m = 0;
-#pragma omp parallel for schedule(static) reduction(max : m)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (p.kind[i] == ParticleKind::water) m = std::max(m, p.velocity[i].squaredNorm());
-  return std::sqrt(m);
+  return std::sqrt(max_over_particles(
+      n, 0.0, [&](std::ptrdiff_t i) { return p.kind[i] == ParticleKind::water ? p.velocity[i].squaredNorm() : 0.0; }));
 }
 
 // Largest speed of any particle: the water's, a body's, or a moving tank's walls'. The CFL condition
@@ -302,10 +298,7 @@ double max_water_speed(const Particles<Dim>& p) {
 template <int Dim>
 double max_particle_speed(const Particles<Dim>& p) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  double m = 0;
-#pragma omp parallel for schedule(static) reduction(max : m)
-  for (std::ptrdiff_t i = 0; i < n; ++i) m = std::max(m, p.velocity[i].squaredNorm());
-  return std::sqrt(m);
+  return std::sqrt(max_over_particles(n, 0.0, [&](std::ptrdiff_t i) { return p.velocity[i].squaredNorm(); }));
 }
 
 }  // namespace flotsam

@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 
 #include "cubic_spline.hpp"
+#include "parallel.hpp"
 #include "particles.hpp"
 
 namespace flotsam {
@@ -106,15 +107,14 @@ class TankMotion {
     const Eigen::Matrix3d Rr = Eigen::AngleAxisd(rate.theta, axis_).toRotationMatrix();
     const Eigen::Vector3d w = axis_ * rate.theta1, wdot = axis_ * rate.theta2;
     const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      if (p.kind[i] != ParticleKind::wall) continue;
+    for_each_particle(n, [&](std::ptrdiff_t i) {
+      if (p.kind[i] != ParticleKind::wall) return;
       p.position[i] = at.to_world(p.local[i]);
       p.normal[i] = at.R * p.local_normal[i];
       const Eigen::Vector3d r = Rr * to3(p.local[i] - pivot_);
       p.velocity[i] = rate.d1 + w.cross(r).template head<Dim>();
       p.acceleration[i] = rate.d2 + (wdot.cross(r) + w.cross(w.cross(r))).template head<Dim>();
-    }
+    });
   }
 
  private:

@@ -5,6 +5,7 @@
 // density follows from the equation of state, so that it enters the momentum equation like water.
 #pragma once
 #include "equation_of_state.hpp"
+#include "parallel.hpp"
 #include "kernel.hpp"
 #include "neighbour_list.hpp"
 #include "particles.hpp"
@@ -16,9 +17,8 @@ template <int Dim>
 void extrapolate_wall_pressure(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k,
                                const Vec<Dim>& g, const TaitEquationOfState& eos) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t w = 0; w < n; ++w) {
-    if (p.kind[w] == ParticleKind::water) continue;
+  for_each_particle(n, [&](std::ptrdiff_t w) {
+    if (p.kind[w] == ParticleKind::water) return;
     double sum_w = 0, sum_p = 0;
     Vec<Dim> sum_rx = Vec<Dim>::Zero();
     for_each_neighbour(p, nl, w, [&](std::uint32_t f, const Vec<Dim>& xwf, double r) {
@@ -29,7 +29,7 @@ void extrapolate_wall_pressure(Particles<Dim>& p, const NeighbourList<Dim>& nl, 
     const double P = sum_w > 0 ? (sum_p + (g - p.acceleration[w]).dot(sum_rx)) / sum_w : 0.0;
     p.pressure[w] = P;
     p.density[w] = eos.density(P);
-  }
+  });
 }
 
 }  // namespace flotsam

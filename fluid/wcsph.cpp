@@ -1,4 +1,5 @@
 #include "wcsph.hpp"
+#include "parallel.hpp"
 
 #include <cmath>
 #include <map>
@@ -56,10 +57,9 @@ double Wcsph<Dim>::stable_time_step() const {
   // Eq. (16), dt = 0.5 h / (c + 2 zeta nu / h), with the signal speed c = c_local + |u| and the CFL factor;
   // bounded by the body-force limit 0.25 sqrt(h / |a|) and the scene's maximum.
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
-  double rho_max = par_.eos.rho0;
-#pragma omp parallel for schedule(static) reduction(max : rho_max)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (p_.kind[i] == ParticleKind::water) rho_max = std::max(rho_max, p_.density[i]);
+  const double rho0 = par_.eos.rho0;
+  const double rho_max = max_over_particles(
+      n, rho0, [&](std::ptrdiff_t i) { return p_.kind[i] == ParticleKind::water ? p_.density[i] : rho0; });
   const double h = kernel_.h();
   const double signal = par_.eos.sound_speed(rho_max) + max_particle_speed(p_) + 2 * par_.zeta * par_.nu / h;
   double dt = std::min(par_.max_dt, par_.cfl * 0.5 * h / signal);
@@ -85,8 +85,7 @@ void Wcsph<Dim>::rates() {
     // gradient correction), both sums in one pass over the neighbours; walls carry their EOS density.
     using M = Eigen::Matrix<double, Dim, Dim>;
     density_gradient_.resize(n);
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
+    for_each_particle(n, [&](std::ptrdiff_t i) {
       Vec<Dim> grad = Vec<Dim>::Zero();
       M moment = M::Zero();
       if (p.kind[i] == ParticleKind::water)
@@ -96,7 +95,7 @@ void Wcsph<Dim>::rates() {
           add_outer_product(moment, -VF, xij, xij);
         });
       density_gradient_[i] = correction_of<Dim>(moment) * grad;
-    }
+    });
   }
 
   // The pair bracket of eq. (14): pressure, Cleary's viscosity and the artificial viscosity, symmetric in
@@ -110,10 +109,8 @@ void Wcsph<Dim>::rates() {
       b += -par_.artificial_viscosity * c0 * h * vx / (r * r + eta2) / (0.5 * (rhoi + rhoj));
     return b;
   };
-  double amax = 0;
-#pragma omp parallel for schedule(static) reduction(max : amax)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p.kind[i] != ParticleKind::water) continue;
+  const double amax = max_over_particles(n, 0.0, [&](std::ptrdiff_t i) {
+    if (p.kind[i] != ParticleKind::water) return 0.0;
     const Vec<Dim>& vi = p.velocity[i];
     const double rhoi = p.density[i];
     double drho = 0;
@@ -131,20 +128,19 @@ void Wcsph<Dim>::rates() {
     });
     drho_[i] = drho;
     p.acceleration[i] = a + par_.gravity;
-    amax = std::max(amax, a.norm());
-  }
+    return a.norm();
+  });
   if (par_.body_reactions) {
     reaction_.resize(n);
-#pragma omp parallel for schedule(static)
-    for (std::ptrdiff_t j = 0; j < n; ++j) {
+    for_each_particle(n, [&](std::ptrdiff_t j) {
       reaction_[j] = Vec<Dim>::Zero();
-      if (p.kind[j] != ParticleKind::body) continue;
+      if (p.kind[j] != ParticleKind::body) return;
       for_each_neighbour(p, nl, j, [&](std::uint32_t i, const Vec<Dim>& xji, double r) {
         if (p.kind[i] != ParticleKind::water) return;
         const double vx = (p.velocity[i] - p.velocity[j]).dot(-xji);
         reaction_[j] -= m * m * bracket(i, j, vx, r) * k.F(r) * xji;  // i received -m^2 [..] F x_ij
       });
-    }
+    });
   }
   max_acceleration_ = amax;
 }
@@ -155,31 +151,29 @@ void Wcsph<Dim>::half_step(double dt) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
   velocity_n_.resize(n);
   rho_n_.resize(n);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p_.kind[i] != ParticleKind::water) continue;
+  for_each_particle(n, [&](std::ptrdiff_t i) {
+    if (p_.kind[i] != ParticleKind::water) return;
     velocity_n_[i] = p_.velocity[i];
     rho_n_[i] = p_.density[i];
     p_.position[i] += 0.5 * dt * p_.velocity[i];
     p_.velocity[i] += 0.5 * dt * p_.acceleration[i];
     p_.density[i] += 0.5 * dt * drho_[i];
     p_.pressure[i] = par_.eos.pressure(p_.density[i]);
-  }
+  });
 }
 
 template <int Dim>
 void Wcsph<Dim>::full_step(double dt) {
   rates();
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (p_.kind[i] != ParticleKind::water) continue;
+  for_each_particle(n, [&](std::ptrdiff_t i) {
+    if (p_.kind[i] != ParticleKind::water) return;
     p_.velocity[i] = velocity_n_[i] + dt * p_.acceleration[i];
     p_.position[i] += 0.5 * dt * p_.velocity[i];
     const double e = -dt * drho_[i] / p_.density[i];
     p_.density[i] = rho_n_[i] * (2 - e) / (2 + e);
     p_.pressure[i] = par_.eos.pressure(p_.density[i]);
-  }
+  });
 }
 
 template class Wcsph<2>;
