@@ -1,9 +1,9 @@
 #include "rigid_bodies.hpp"
+#include "parallel.hpp"
 
 #include "triangle_mesh.hpp"
 
 #include <btBulletDynamicsCommon.h>
-#include <omp.h>
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -324,24 +324,19 @@ template <int Dim>
 void RigidBodies<Dim>::gather_wrench(const Particles<Dim>& p, const std::vector<Vec<Dim>>& reaction,
                                      const std::vector<std::int32_t>& reaction_body) {
   const std::size_t nb = bodies_.size();
-  const int threads = omp_get_max_threads();
+  const int threads = flotsam::threads();
   for (auto* partial : {&partial_force_, &partial_torque_, &partial_impact_force_, &partial_impact_torque_})
     partial->assign(threads * nb, Vec3::Zero());
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel
-  {
-    const int t = omp_get_thread_num();
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      const std::int32_t b = reaction_body[i];
-      if (b < 0) continue;
-      const Vec3 f = to3<Dim>(reaction[i]);
-      const Vec3 tq = (to3<Dim>(p.position[i]) - bodies_[b].state.position).cross(f);
-      partial_force_[t * nb + b] += f;
-      partial_torque_[t * nb + b] += tq;
-      if (p.kind[i] == ParticleKind::water) partial_impact_force_[t * nb + b] += f, partial_impact_torque_[t * nb + b] += tq;
-    }
-  }
+  for_each_particle_by_thread(n, [&](std::ptrdiff_t i, int t) {
+    const std::int32_t b = reaction_body[i];
+    if (b < 0) return;
+    const Vec3 f = to3<Dim>(reaction[i]);
+    const Vec3 tq = (to3<Dim>(p.position[i]) - bodies_[b].state.position).cross(f);
+    partial_force_[t * nb + b] += f;
+    partial_torque_[t * nb + b] += tq;
+    if (p.kind[i] == ParticleKind::water) partial_impact_force_[t * nb + b] += f, partial_impact_torque_[t * nb + b] += tq;
+  });
   // 2D forces are per metre of depth
   const double scale = Dim == 2 ? depth_ : 1.0;
   for (std::size_t b = 0; b < nb; ++b) {
@@ -410,17 +405,16 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
 template <int Dim>
 void RigidBodies<Dim>::place_particles(Particles<Dim>& p) const {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+  for_each_particle(n, [&](std::ptrdiff_t i) {
     const std::int32_t b = p.body[i];
-    if (b < 0) continue;
+    if (b < 0) return;
     const RigidState& s = bodies_[b].state;
     const Vec3 r = s.orientation * to3<Dim>(p.local[i]);
     p.normal[i] = from3<Dim>(s.orientation * to3<Dim>(p.local_normal[i]));  // outward: into the water
     p.position[i] = from3<Dim>(s.position + r);
     p.velocity[i] = from3<Dim>(s.velocity + s.angular_velocity.cross(r));
     p.acceleration[i] = from3<Dim>(point_acceleration(bodies_[b], r));
-  }
+  });
 }
 
 template <int Dim>
@@ -434,18 +428,15 @@ std::size_t RigidBodies<Dim>::keep_water_out(Particles<Dim>& p, const NeighbourL
   };
   // Found from the bodies' side: they have a few of the particles.
   suspect_.assign(p.size(), 0);
-#pragma omp parallel for schedule(dynamic, 256)
-  for (std::ptrdiff_t j = 0; j < n; ++j) {
-    if (p.kind[j] != ParticleKind::body) continue;
+  for_each_neighbourhood(n, [&](std::ptrdiff_t j) {
+    if (p.kind[j] != ParticleKind::body) return;
     for_each_neighbour(p, nl, j, [&](std::uint32_t i, const Vec<Dim>& xji, double r) {
       if (p.kind[i] == ParticleKind::water && near_body(static_cast<std::uint32_t>(j), Vec<Dim>(-xji), r))
         std::atomic_ref<std::uint8_t>(suspect_[i]).store(1, std::memory_order_relaxed);
     });
-  }
-  std::size_t moved = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(+ : moved)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    if (!suspect_[i]) continue;
+  });
+  return count_over_neighbourhoods(n, [&](std::ptrdiff_t i) -> std::size_t {
+    if (!suspect_[i]) return 0;
     std::int32_t near[4] = {-1, -1, -1, -1};  // the bodies to measure it against
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
       if (!near_body(j, xij, r)) return;
@@ -470,7 +461,7 @@ std::size_t RigidBodies<Dim>::keep_water_out(Particles<Dim>& p, const NeighbourL
           from3<Dim>(s.orientation.conjugate() * (to3<Dim>(p.position[i]) - s.position)), &normal);
       if (d < deepest) deepest = d, inside = b, out = from3<Dim>(s.orientation * to3<Dim>(normal));
     }
-    if (inside < 0) continue;
+    if (inside < 0) return 0;
     // Back to the first particles' depth, and no faster into the body than its surface moves there. Put
     // back on the surface instead, a particle jumped by up to a spacing into the water it had left: the
     // 2D flood ran as well (15 of 16 realisations), but two boxes dropped onto each other blew up.
@@ -479,9 +470,8 @@ std::size_t RigidBodies<Dim>::keep_water_out(Particles<Dim>& p, const NeighbourL
     const Vec<Dim> surface = from3<Dim>(s.velocity + s.angular_velocity.cross(Vec3(to3<Dim>(p.position[i]) - s.position)));
     const double un = (p.velocity[i] - surface).dot(out);
     if (un < 0) p.velocity[i] -= un * out;
-    ++moved;
-  }
-  return moved;
+    return 1;
+  });
 }
 
 template <int Dim>
@@ -499,19 +489,14 @@ template <int Dim>
 void RigidBodies<Dim>::move_passive_solids(Particles<Dim>& p, double dt) {
   // One pass over the particles: per-thread sums per body, added up in thread order (reproducible).
   const std::size_t nb = bodies_.size();
-  const int threads = omp_get_max_threads();
+  const int threads = flotsam::threads();
   partial_moments_.assign(threads * nb, SolidMoments{});
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel
-  {
-    const int t = omp_get_thread_num();
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      if (p.kind[i] != ParticleKind::solid || !bodies_[p.body[i]].passive) continue;
-      const std::int32_t b = p.body[i];
-      partial_moments_[t * nb + b].add(to3<Dim>(p.position[i]) - bodies_[b].state.position, to3<Dim>(p.velocity[i]));
-    }
-  }
+  for_each_particle_by_thread(n, [&](std::ptrdiff_t i, int t) {
+    if (p.kind[i] != ParticleKind::solid || !bodies_[p.body[i]].passive) return;
+    const std::int32_t b = p.body[i];
+    partial_moments_[t * nb + b].add(to3<Dim>(p.position[i]) - bodies_[b].state.position, to3<Dim>(p.velocity[i]));
+  });
   for (std::size_t b = 0; b < nb; ++b) {
     auto& body = bodies_[b];
     if (!body.passive) continue;
@@ -551,25 +536,20 @@ void RigidBodies<Dim>::move_passive_solids(Particles<Dim>& p, double dt) {
 template <int Dim>
 void RigidBodies<Dim>::gather_projected_wrench(const Particles<Dim>& p, double dt) {
   const std::size_t nb = bodies_.size();
-  const int threads = omp_get_max_threads();
+  const int threads = flotsam::threads();
   for (auto* partial : {&partial_force_, &partial_torque_}) partial->assign(threads * nb, Vec3::Zero());
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   const double inv_dt = 1.0 / dt;
-#pragma omp parallel
-  {
-    const int t = omp_get_thread_num();
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-      if (p.kind[i] != ParticleKind::rigid) continue;
-      const std::int32_t b = p.body[i];
-      const RigidBody<Dim>& body = bodies_[b];
-      const RigidState& s = body.state;  // at the start of the step: Bullet has not stepped yet
-      const Vec3 r = s.orientation * to3<Dim>(p.local[i]);
-      const Vec3 a = (to3<Dim>(p.velocity[i]) - s.velocity - s.angular_velocity.cross(r)) * inv_dt - gravity_;
-      partial_force_[t * nb + b] += a;
-      partial_torque_[t * nb + b] += r.cross(a);
-    }
-  }
+  for_each_particle_by_thread(n, [&](std::ptrdiff_t i, int t) {
+    if (p.kind[i] != ParticleKind::rigid) return;
+    const std::int32_t b = p.body[i];
+    const RigidBody<Dim>& body = bodies_[b];
+    const RigidState& s = body.state;  // at the start of the step: Bullet has not stepped yet
+    const Vec3 r = s.orientation * to3<Dim>(p.local[i]);
+    const Vec3 a = (to3<Dim>(p.velocity[i]) - s.velocity - s.angular_velocity.cross(r)) * inv_dt - gravity_;
+    partial_force_[t * nb + b] += a;
+    partial_torque_[t * nb + b] += r.cross(a);
+  });
   for (std::size_t b = 0; b < nb; ++b) {
     auto& body = bodies_[b];
     if (!body.projected || body.passive) continue;
@@ -700,12 +680,11 @@ void RigidBodies<Dim>::set_acceleration(std::size_t b, const Vec3& a, const Vec3
 template <int Dim>
 void RigidBodies<Dim>::set_particle_accelerations(Particles<Dim>& p) const {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
+  for_each_particle(n, [&](std::ptrdiff_t i) {
     const std::int32_t b = p.body[i];
-    if (b < 0) continue;
+    if (b < 0) return;
     p.acceleration[i] = from3<Dim>(point_acceleration(bodies_[b], to3<Dim>(p.position[i]) - bodies_[b].state.position));
-  }
+  });
 }
 
 template class RigidBodies<2>;

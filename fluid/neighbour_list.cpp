@@ -1,4 +1,5 @@
 #include "neighbour_list.hpp"
+#include "parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -15,10 +16,8 @@ bool NeighbourList<Dim>::update(Particles<Dim>& p) {
     return true;
   }
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  double max_d2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    max_d2 = std::max(max_d2, (p.position[i] - position_at_build_[i]).squaredNorm());
+  const double max_d2 =
+      max_over_particles(n, 0.0, [&](std::ptrdiff_t i) { return (p.position[i] - position_at_build_[i]).squaredNorm(); });
   if (4.0 * max_d2 < skin_ * skin_) return false;
   rebuild(p);
   return true;
@@ -54,21 +53,12 @@ template <int Dim>
 void NeighbourList<Dim>::sort_by_cell(Particles<Dim>& p) {
   const std::size_t n = p.size();
   const double cell = cell_size();
-  V lo = V::Constant(std::numeric_limits<double>::max()), hi = -lo;
-#pragma omp parallel
-  {
-    V l = lo, h = hi;
-#pragma omp for schedule(static) nowait
-    for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
-      l = l.cwiseMin(p.position[i]);
-      h = h.cwiseMax(p.position[i]);
-    }
-#pragma omp critical
-    {
-      lo = lo.cwiseMin(l);
-      hi = hi.cwiseMax(h);
-    }
-  }
+  const V far = V::Constant(std::numeric_limits<double>::max());
+  using Bounds = std::pair<V, V>;  // lowest and highest coordinates
+  const auto [lo, hi] = reduce_over_particles(
+      static_cast<std::ptrdiff_t>(n), Bounds(far, -far),
+      [&](std::ptrdiff_t i, Bounds& b) { b.first = b.first.cwiseMin(p.position[i]), b.second = b.second.cwiseMax(p.position[i]); },
+      [](Bounds& all, const Bounds& b) { all.first = all.first.cwiseMin(b.first), all.second = all.second.cwiseMax(b.second); });
   if (!lo.allFinite() || !hi.allFinite())
     throw std::runtime_error("neighbour search: a particle position is not finite");
   origin_ = lo;
@@ -86,13 +76,12 @@ void NeighbourList<Dim>::sort_by_cell(Particles<Dim>& p) {
   // which pairs with water only, visits only the water part of each cell.
   cell_of_.resize(n);
   cell_start_.assign(2 * static_cast<std::size_t>(total) + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t i = 0; i < static_cast<std::ptrdiff_t>(n); ++i) {
+  for_each_particle(static_cast<std::ptrdiff_t>(n), [&](std::ptrdiff_t i) {
     std::int64_t c = 0;
     for (int d = Dim - 1; d >= 0; --d)
       c = c * cells_[d] + static_cast<std::int64_t>((p.position[i][d] - origin_[d]) / cell);
     cell_of_[i] = static_cast<std::uint32_t>(2 * c + (p.kind[i] == ParticleKind::wall));
-  }
+  });
   for (std::size_t i = 0; i < n; ++i) ++cell_start_[cell_of_[i] + 1];
   for (std::int64_t k = 0; k < 2 * total; ++k) cell_start_[k + 1] += cell_start_[k];
   // Counting sort, stable: particles of one cell keep their relative order.
@@ -113,9 +102,7 @@ void NeighbourList<Dim>::search(const Particles<Dim>& p) {
   for (;;) {
     neighbours_.resize(static_cast<std::size_t>(n) * capacity_);
     count_.resize(n);
-    std::size_t most = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : most)
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
+    const std::size_t most = max_over_neighbourhoods(n, [&](std::ptrdiff_t i) {
       const V& xi = p.position[i];
       const bool wall_i = p.kind[i] == ParticleKind::wall;
       Cell ci;
@@ -156,8 +143,8 @@ void NeighbourList<Dim>::search(const Particles<Dim>& p) {
         if (d == Dim) break;
       }
       count_[i] = static_cast<std::uint32_t>(std::min(k, capacity_));
-      most = std::max(most, k);
-    }
+      return k;
+    });
     if (most <= capacity_) return;
     capacity_ = most + most / 4 + 1;  // rare: grows once, then the buffers are reused
   }

@@ -1,4 +1,5 @@
 #include "simulation.hpp"
+#include "parallel.hpp"
 
 #include "body_inputs.hpp"
 #include "coupling.hpp"
@@ -464,7 +465,6 @@ double Simulation<Dim>::require_step(double stable) const {
 template <int Dim>
 void Simulation<Dim>::check_health() {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(particles_.size());
-  std::ptrdiff_t bad = n, spills = 0;
   // the domain is the tank's: in a moving tank, where the particle is in the tank's rest frame
   const bool moving = tank_motion_.moves();
   const auto frame = tank_motion_.frame(clock_.time);
@@ -493,22 +493,32 @@ void Simulation<Dim>::check_health() {
     }
     return false;
   };
-  double fastest2 = 0;
-  std::ptrdiff_t behind = 0, first_behind = n, water = 0;
-#pragma omp parallel for schedule(static) reduction(min : bad, first_behind) reduction(+ : spills, behind, water) \
-    reduction(max : fastest2)
-  for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const Vec<Dim> x = moving ? frame.to_rest(particles_.position[i]) : particles_.position[i];
-    const bool finite = x.allFinite() && particles_.velocity[i].allFinite() && std::isfinite(particles_.pressure[i]);
-    int side = 0;
-    if (finite && spilled(i, x)) ++spills;
-    else if (!finite || outside(x)) bad = std::min(bad, i);
-    else if (particles_.kind[i] == ParticleKind::water && behind_wall(x, side)) ++behind, first_behind = std::min(first_behind, i);
-    if (particles_.kind[i] == ParticleKind::water) {
-      ++water;
-      fastest2 = std::max(fastest2, particles_.velocity[i].squaredNorm());
-    }
-  }
+  // One pass: the first bad particle (n: none), the spilled, the first behind a wall and how many, the
+  // water and its fastest speed squared (exact to combine in any order).
+  struct Census {
+    std::ptrdiff_t bad, spills, behind, first_behind, water;
+    double fastest2;
+  };
+  const auto [bad, spills, behind, first_behind, water, fastest2] = reduce_over_particles(
+      n, Census{n, 0, 0, n, 0, 0.0},
+      [&](std::ptrdiff_t i, Census& c) {
+        const Vec<Dim> x = moving ? frame.to_rest(particles_.position[i]) : particles_.position[i];
+        const bool finite = x.allFinite() && particles_.velocity[i].allFinite() && std::isfinite(particles_.pressure[i]);
+        int side = 0;
+        if (finite && spilled(i, x)) ++c.spills;
+        else if (!finite || outside(x)) c.bad = std::min(c.bad, i);
+        else if (particles_.kind[i] == ParticleKind::water && behind_wall(x, side))
+          ++c.behind, c.first_behind = std::min(c.first_behind, i);
+        if (particles_.kind[i] == ParticleKind::water) {
+          ++c.water;
+          c.fastest2 = std::max(c.fastest2, particles_.velocity[i].squaredNorm());
+        }
+      },
+      [](Census& all, const Census& c) {
+        all.bad = std::min(all.bad, c.bad), all.first_behind = std::min(all.first_behind, c.first_behind);
+        all.spills += c.spills, all.behind += c.behind, all.water += c.water;
+        all.fastest2 = std::max(all.fastest2, c.fastest2);
+      });
   // Water behind a wall: counted, the first named in the run's summary; a leak, many at once, stops the
   // run (a particle squeezed into a corner between a body and a wall is not one: docs/stability.md).
   if (behind > 0 && bad == n) {
@@ -556,6 +566,12 @@ void Simulation<Dim>::check_health() {
     return;  // the neighbour list and every per-particle array follow the new count at their next use
   }
   if (bad == n) return watch_energy();
+  stop_at_bad_particle(bad);
+}
+
+// A particle that left the domain or holds a non-finite value stops the run, naming it and its body.
+template <int Dim>
+void Simulation<Dim>::stop_at_bad_particle(std::ptrdiff_t bad) const {
   const auto& x = particles_.position[bad];
   const auto& u = particles_.velocity[bad];
   std::string xs, us;
@@ -621,11 +637,7 @@ namespace {
 template <int Dim, class E>
 double sum_over_water(const Particles<Dim>& p, E&& e) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  double sum = 0;
-#pragma omp parallel for schedule(static) reduction(+ : sum)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (p.kind[i] == ParticleKind::water) sum += e(i);
-  return sum;
+  return sum_over_particles(n, [&](std::ptrdiff_t i) { return p.kind[i] == ParticleKind::water ? e(i) : 0.0; });
 }
 }  // namespace
 
@@ -786,11 +798,9 @@ double Simulation<Dim>::water_volume() const {
   const auto& p = particles_;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   const double rho0 = scene_.fluid.density;
-  double v = 0;
-#pragma omp parallel for schedule(static) reduction(+ : v)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (p.kind[i] == ParticleKind::water) v += p.mass / (p.free_surface[i] ? rho0 : p.density[i]);
-  return v;
+  return sum_over_particles(n, [&](std::ptrdiff_t i) {
+    return p.kind[i] == ParticleKind::water ? p.mass / (p.free_surface[i] ? rho0 : p.density[i]) : 0.0;
+  });
 }
 
 template <int Dim>

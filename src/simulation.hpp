@@ -129,6 +129,7 @@ class Simulation {
   void add_body_stages(const std::string& wrench_what);  // wrench, Bullet, placement
   void add_stage(std::string name, std::string what, std::function<void()> run);
   void check_health();
+  [[noreturn]] void stop_at_bad_particle(std::ptrdiff_t bad) const;
   double require_step(double stable) const;  // stable, or throws if it is below 1e-9 of time.end
   void watch_energy();  // check_health's: a closed tank's energy has no source (docs/stability.md)
   void sample_probes();

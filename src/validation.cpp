@@ -1,4 +1,5 @@
 #include "validation.hpp"
+#include "parallel.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -84,10 +85,9 @@ double Validation<Dim>::quantity(Entry& e, const Particles<Dim>& p, const RigidB
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   if (v.quantity == ValidationQuantity::front) {
     const int a = v.axis;
-    double front = -std::numeric_limits<double>::infinity();
-#pragma omp parallel for reduction(max : front) schedule(static)
-    for (std::ptrdiff_t i = 0; i < n; ++i)
-      if (p.kind[i] == ParticleKind::water) front = std::max(front, p.position[i][a]);
+    const double none = -std::numeric_limits<double>::infinity();
+    const double front = max_over_particles(
+        n, none, [&](std::ptrdiff_t i) { return p.kind[i] == ParticleKind::water ? p.position[i][a] : none; });
     return front - origin_[a];
   }
   if (v.quantity == ValidationQuantity::probe) {
@@ -116,12 +116,11 @@ double Validation<Dim>::quantity(Entry& e, const Particles<Dim>& p, const RigidB
   double level = 0;
   for (std::size_t c : e.levels) level += probe_values[c];
   level /= static_cast<double>(e.levels.size());
-  double lowest = std::numeric_limits<double>::infinity();
+  const double none = std::numeric_limits<double>::infinity();
   const Vec<Dim> up = up_;
   const int index = e.body;
-#pragma omp parallel for reduction(min : lowest) schedule(static)
-  for (std::ptrdiff_t i = 0; i < n; ++i)
-    if (p.body[i] == index) lowest = std::min(lowest, p.position[i].dot(up));
+  const double lowest =
+      min_over_particles(n, none, [&](std::ptrdiff_t i) { return p.body[i] == index ? p.position[i].dot(up) : none; });
   return level - (lowest - half_spacing_);
 }
 
