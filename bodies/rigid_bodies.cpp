@@ -462,9 +462,8 @@ std::size_t RigidBodies<Dim>::keep_water_out(Particles<Dim>& p, const NeighbourL
       if (d < deepest) deepest = d, inside = b, out = from3<Dim>(s.orientation * to3<Dim>(normal));
     }
     if (inside < 0) return 0;
-    // Back to the first particles' depth, and no faster into the body than its surface moves there. Put
-    // back on the surface instead, a particle jumped by up to a spacing into the water it had left: the
-    // 2D flood ran as well (15 of 16 realisations), but two boxes dropped onto each other blew up.
+    // Back to the first particles' depth, and no faster into the body than its surface moves there (on the
+    // surface instead it jumps into the water it had left: docs/stability.md).
     p.position[i] -= (deepest - first) * out;
     const RigidState& s = bodies_[inside].state;
     const Vec<Dim> surface = from3<Dim>(s.velocity + s.angular_velocity.cross(Vec3(to3<Dim>(p.position[i]) - s.position)));
