@@ -273,9 +273,9 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
   });
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     for (std::size_t s = 0; s < samples[k].size(); ++s) {
-      p.add(Vec<Dim>::Zero(), bodies_[k].passive ? ParticleKind::solid : bodies_[k].projected ? ParticleKind::rigid : ParticleKind::body);
+      p.add(Vec<Dim>::Zero(), bodies_[k].passive ? ParticleKind::solid : bodies_[k].projected ? ParticleKind::rigid : ParticleKind::boundary);
       p.material_density.back() = bodies_[k].solid_density;  // 0 for a Bullet body: the water's, set later
-      p.body.back() = static_cast<std::int32_t>(k);
+      p.owner.back() = static_cast<std::int32_t>(k);
       p.local.back() = samples[k][s];
       p.local_normal.back() = normals[k][s];
     }
@@ -322,14 +322,14 @@ std::size_t RigidBodies<Dim>::fill_container(Particles<Dim>& p, std::size_t k, d
 
 template <int Dim>
 void RigidBodies<Dim>::gather_wrench(const Particles<Dim>& p, const std::vector<Vec<Dim>>& reaction,
-                                     const std::vector<std::int32_t>& reaction_body) {
+                                     const std::vector<std::int32_t>& reaction_owner) {
   const std::size_t nb = bodies_.size();
   const int threads = flotsam::threads();
   for (auto* partial : {&partial_force_, &partial_torque_, &partial_impact_force_, &partial_impact_torque_})
     partial->assign(threads * nb, Vec3::Zero());
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   for_each_particle_by_thread(n, [&](std::ptrdiff_t i, int t) {
-    const std::int32_t b = reaction_body[i];
+    const std::int32_t b = reaction_owner[i];
     if (b < 0) return;
     const Vec3 f = to3<Dim>(reaction[i]);
     const Vec3 tq = (to3<Dim>(p.position[i]) - bodies_[b].state.position).cross(f);
@@ -406,7 +406,7 @@ template <int Dim>
 void RigidBodies<Dim>::place_particles(Particles<Dim>& p) const {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   for_each_particle(n, [&](std::ptrdiff_t i) {
-    const std::int32_t b = p.body[i];
+    const std::int32_t b = p.owner[i];
     if (b < 0) return;
     const RigidState& s = bodies_[b].state;
     const Vec3 r = s.orientation * to3<Dim>(p.local[i]);
@@ -424,12 +424,12 @@ std::size_t RigidBodies<Dim>::keep_water_out(Particles<Dim>& p, const NeighbourL
   // Water at x_i - x_j = xij to look at against body particle j: nearer than a spacing and past the
   // surface j's normal gives (water at rest stands a spacing off a face's particles, dx/2 outside).
   auto near_body = [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
-    return p.kind[j] == ParticleKind::body && r < dx && p.normal[j].dot(xij) < 0.5 * dx;
+    return p.kind[j] == ParticleKind::boundary && r < dx && p.normal[j].dot(xij) < 0.5 * dx;
   };
   // Found from the bodies' side: they have a few of the particles.
   suspect_.assign(p.size(), 0);
   for_each_neighbourhood(n, [&](std::ptrdiff_t j) {
-    if (p.kind[j] != ParticleKind::body) return;
+    if (p.kind[j] != ParticleKind::boundary) return;
     for_each_neighbour(p, nl, j, [&](std::uint32_t i, const Vec<Dim>& xji, double r) {
       if (p.kind[i] == ParticleKind::water && near_body(static_cast<std::uint32_t>(j), Vec<Dim>(-xji), r))
         std::atomic_ref<std::uint8_t>(suspect_[i]).store(1, std::memory_order_relaxed);
@@ -441,8 +441,8 @@ std::size_t RigidBodies<Dim>::keep_water_out(Particles<Dim>& p, const NeighbourL
     for_each_neighbour(p, nl, i, [&](std::uint32_t j, const Vec<Dim>& xij, double r) {
       if (!near_body(j, xij, r)) return;
       int k = 0;
-      while (k < 4 && near[k] >= 0 && near[k] != p.body[j]) ++k;
-      if (k < 4) near[k] = p.body[j];
+      while (k < 4 && near[k] >= 0 && near[k] != p.owner[j]) ++k;
+      if (k < 4) near[k] = p.owner[j];
     });
     // Past the body's first particles (dx/2 under its surface) the water sits among particles whose
     // pressure mirrors its own, and the pressure solve no longer pushes it out; nearer the surface it does.
@@ -492,8 +492,8 @@ void RigidBodies<Dim>::move_passive_solids(Particles<Dim>& p, double dt) {
   partial_moments_.assign(threads * nb, SolidMoments{});
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   for_each_particle_by_thread(n, [&](std::ptrdiff_t i, int t) {
-    if (p.kind[i] != ParticleKind::solid || !bodies_[p.body[i]].passive) return;
-    const std::int32_t b = p.body[i];
+    if (p.kind[i] != ParticleKind::solid || !bodies_[p.owner[i]].passive) return;
+    const std::int32_t b = p.owner[i];
     partial_moments_[t * nb + b].add(to3<Dim>(p.position[i]) - bodies_[b].state.position, to3<Dim>(p.velocity[i]));
   });
   for (std::size_t b = 0; b < nb; ++b) {
@@ -541,7 +541,7 @@ void RigidBodies<Dim>::gather_projected_wrench(const Particles<Dim>& p, double d
   const double inv_dt = 1.0 / dt;
   for_each_particle_by_thread(n, [&](std::ptrdiff_t i, int t) {
     if (p.kind[i] != ParticleKind::rigid) return;
-    const std::int32_t b = p.body[i];
+    const std::int32_t b = p.owner[i];
     const RigidBody<Dim>& body = bodies_[b];
     const RigidState& s = body.state;  // at the start of the step: Bullet has not stepped yet
     const Vec3 r = s.orientation * to3<Dim>(p.local[i]);
@@ -680,7 +680,7 @@ template <int Dim>
 void RigidBodies<Dim>::set_particle_accelerations(Particles<Dim>& p) const {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   for_each_particle(n, [&](std::ptrdiff_t i) {
-    const std::int32_t b = p.body[i];
+    const std::int32_t b = p.owner[i];
     if (b < 0) return;
     p.acceleration[i] = from3<Dim>(point_acceleration(bodies_[b], to3<Dim>(p.position[i]) - bodies_[b].state.position));
   });

@@ -104,11 +104,11 @@ class RigidBodies {
   // Water standing in container k, `depth` deep were the container upright: its lattice (on the inner
   // walls' spacing) where it stands, below the level that holds that much water. Returns the count.
   std::size_t fill_container(Particles<Dim>& p, std::size_t k, double depth, const Vec<Dim>& up) const;
-  // Sums the water's force (`reaction`, per particle, given to body `reaction_body`) into each body's
+  // Sums the water's force (`reaction`, per particle, given to body `reaction_owner`) into each body's
   // wrench about its centre of mass: per-thread partial sums, then a reduction in thread order. A water
   // particle's reaction is an impact's impulse, summed into the impact wrench as well.
   void gather_wrench(const Particles<Dim>& p, const std::vector<Vec<Dim>>& reaction,
-                     const std::vector<std::int32_t>& reaction_body);
+                     const std::vector<std::int32_t>& reaction_owner);
   void step(double dt, double end_time);  // Bullet: wrench, gravity, contacts over dt, to end_time
   void place_particles(Particles<Dim>& p) const;  // pose, rigid velocity and acceleration
   // Water found more than dx/2 inside a body's shape, past its first particles (driven in faster than the

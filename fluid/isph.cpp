@@ -27,7 +27,7 @@ Isph<Dim>::Isph(Particles<Dim>& particles, const Kernel<Dim>& kernel,
     solver_ = std::make_unique<CholmodSolver>();
   else
     solver_ = std::make_unique<ConjugateGradient>(par.tolerance, par.max_iterations, par.two_level, par.additive);
-  ppe_.set_walled_bodies(par.walled_bodies);
+  ppe_.set_walled_owners(par.walled_owners);
 }
 
 template <int Dim>
@@ -78,17 +78,17 @@ template <int Dim>
 void Isph<Dim>::predictor(double dt) {
   viscous_and_gravity(p_, pairs_, par_.nu, par_.gravity, eddy());
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
-  if (par_.body_reactions) {
+  if (par_.boundary_reactions) {
     // The viscous reaction on each body particle: -sum_i m nu a_ij (u_j - u_i), from the body's side so
     // that every particle's sum is written by one thread.
     reaction_.resize(n);
     viscous_reaction_.resize(n);
-    reaction_body_.resize(n);
+    reaction_owner_.resize(n);
     const double m = p_.mass;
     // dynamic: the bodies' particles, the only ones with work here, sit together in the cell order
     for_each_neighbourhood(n, [&](std::ptrdiff_t j) {
       viscous_reaction_[j] = Vec<Dim>::Zero();
-      if (p_.kind[j] != ParticleKind::body) return;
+      if (p_.kind[j] != ParticleKind::boundary) return;
       for_each_pair(p_, pairs_, j, [&](std::uint32_t i, const Vec<Dim>&, double, double, double lap) {
         if (p_.kind[i] != ParticleKind::water) return;
         const double nu = pair_viscosity(p_, par_.nu, eddy(), i, j);  // as i saw it
@@ -105,7 +105,7 @@ void Isph<Dim>::pressure_poisson_assembly(double dt) {
 }
 
 template <int Dim>
-void Isph<Dim>::pressure_poisson_update_bodies() {
+void Isph<Dim>::pressure_poisson_update_boundaries() {
   ppe_.update_moving_rows(p_, pairs_, par_.rho0, par_.gravity);
 }
 
@@ -147,7 +147,7 @@ void Isph<Dim>::pressure_acceleration() {
 template <int Dim>
 void Isph<Dim>::pressure_reactions() {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
-  if (par_.body_reactions) {
+  if (par_.boundary_reactions) {
     // The water's pressure on the body: the symmetric pair form, -m c (P_i + P_j) grad_j W_ji per pair,
     // whose sum over the body is the discrete surface integral of the pressure (buoyancy included). The
     // water's own update keeps the corrected difference form, whose split among the neighbours carries no
@@ -156,8 +156,8 @@ void Isph<Dim>::pressure_reactions() {
     const double m = p_.mass, c = p_.volume / par_.rho0;
     for_each_neighbourhood(n, [&](std::ptrdiff_t j) {  // as the viscous reaction's
       reaction_[j] = viscous_reaction_[j];
-      reaction_body_[j] = p_.kind[j] == ParticleKind::body ? p_.body[j] : -1;  // not a passive solid's
-      if (p_.kind[j] != ParticleKind::body) return;
+      reaction_owner_[j] = p_.kind[j] == ParticleKind::boundary ? p_.owner[j] : -1;  // not a passive solid's
+      if (p_.kind[j] != ParticleKind::boundary) return;
       const double Pj = p_.pressure[j];
       for_each_pair(p_, pairs_, j, [&](std::uint32_t i, const Vec<Dim>& xji, double, double F, double) {
         if (p_.kind[i] != ParticleKind::water) return;
@@ -174,14 +174,14 @@ void Isph<Dim>::advance(double dt) {
   // impermeability u.n >= u_w.n is imposed directly once they are closer to the wall surface than the
   // first row of water at rest (dx / 2), i.e. the Neumann condition where no pressure is solved.
   const double dx = dx_;
-  // The water's lost momentum goes to the body it ran into. Of the surface water running into a body
-  // of mass M this step, m_c in all, each particle loses s of its relative normal velocity and the body
-  // takes that momentum: s = M / (M + m_c) (an inelastic meeting) where the water outweighs the body,
-  // s = M / (M + m_c^2 / M) -> 1 where the body is much heavier, continuous at m_c = M; obstacles are
+  // The water's lost momentum goes to the boundary it ran into. Of the surface water running into an
+  // owner of inertia M this step, m_c in all, each particle loses s of its relative normal velocity and the
+  // owner takes that momentum: s = M / (M + m_c) (an inelastic meeting) where the water outweighs it,
+  // s = M / (M + m_c^2 / M) -> 1 where it is much heavier, continuous at m_c = M; fixed ones are
   // walls, s = 1. With s = 1 light bodies blew up, with the plain share heavy ones gained energy
   // (docs/methods.md, the shell's coupling).
   auto meets_inelastically = [&](std::uint32_t j) {
-    return par_.body_reactions && p_.kind[j] == ParticleKind::body && !std::isinf(par_.body_masses[p_.body[j]]);
+    return par_.boundary_reactions && p_.kind[j] == ParticleKind::boundary && !std::isinf(par_.owner_inertia[p_.owner[j]]);
   };
   // water of velocity u at x_i - x_j = xij runs into the wall particle j: within dx / 2 of its surface
   // and approaching it; the relative normal velocity (negative), else 0
@@ -190,15 +190,15 @@ void Isph<Dim>::advance(double dt) {
     if (nw.dot(xij) - 0.5 * dx >= 0.5 * dx) return 0.0;
     return std::min((u - p_.velocity[j]).dot(nw), 0.0);
   };
-  contacts_.assign(par_.body_masses.size(), 0);
-  if (par_.body_reactions) {
+  contacts_.assign(par_.owner_inertia.size(), 0);
+  if (par_.boundary_reactions) {
     for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
       if (p_.kind[i] != ParticleKind::water || !p_.free_surface[i]) return;
       const Vec<Dim> u = p_.velocity[i] + dt * pressure_acceleration_[i];  // as the loop below sees it
-      std::int32_t counted[4] = {-1, -1, -1, -1};  // the bodies this particle runs into, each once
+      std::int32_t counted[4] = {-1, -1, -1, -1};  // the owners this particle runs into, each once
       for_each_neighbour(p_, neighbours_, i, [&](std::uint32_t j, const Vec<Dim>& xij, double) {
         if (!meets_inelastically(j) || approach(u, j, xij) == 0) return;
-        const std::int32_t b = p_.body[j];
+        const std::int32_t b = p_.owner[j];
         int k = 0;
         while (k < 4 && counted[k] >= 0 && counted[k] != b) ++k;
         if (k < 4 && counted[k] == b) return;
@@ -222,13 +222,13 @@ void Isph<Dim>::advance(double dt) {
         const Vec<Dim>& nw = p_.normal[j];
         double s = 1;
         if (meets_inelastically(j)) {
-          const double M = par_.body_masses[p_.body[j]], m_c = p_.mass * contacts_[p_.body[j]];
+          const double M = par_.owner_inertia[p_.owner[j]], m_c = p_.mass * contacts_[p_.owner[j]];
           s = M / (M + m_c * std::min(1.0, m_c / M));
         }
         p_.velocity[i] -= s * un * nw;
-        if (par_.body_reactions && p_.kind[j] == ParticleKind::body) {  // what the water lost, the body took
+        if (par_.boundary_reactions && p_.kind[j] == ParticleKind::boundary) {  // what the water lost, the owner took
           reaction_[i] += p_.mass * s * un / dt * nw;
-          reaction_body_[i] = p_.body[j];
+          reaction_owner_[i] = p_.owner[j];
         }
       });
     }

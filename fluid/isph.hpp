@@ -34,11 +34,11 @@ struct IsphParameters {
   TimeStepLimits time_step;
   bool shifting = true;  // Fickian particle shifting after each step
   double smagorinsky = 0;  // C_s of the eddy viscosity (eddy_viscosity.hpp); 0: none
-  bool body_reactions = false;  // record the water's force on the body particles (moving boundaries)
-  std::vector<std::uint8_t> walled_bodies;  // per body: 1 for a container or an obstacle (PressurePoisson::set_walled_bodies)
-  // per body: its mass, kg (2D: per metre of depth, as a water particle's; an obstacle: infinite), the
-  // share of the free-surface impermeability's impulse it takes (Isph::advance)
-  std::vector<double> body_masses;
+  bool boundary_reactions = false;  // record the water's force on the boundary particles
+  std::vector<std::uint8_t> walled_owners;  // per owner: 1 where its boundary holds water in or stands fixed (PressurePoisson::set_walled_owners)
+  // per owner: the inertia its boundary meets an impact with, kg (2D: per metre of depth, as a water
+  // particle's mass; infinite for one that never moves): its share of the impermeability's impulse (Isph::advance)
+  std::vector<double> owner_inertia;
 };
 
 template <int Dim>
@@ -58,11 +58,11 @@ class Isph {
   double stable_time_step() const;
   void predictor(double dt);  // u* = u + dt (nu lap u + g)
   void pressure_poisson_assembly(double dt);
-  void pressure_poisson_update_bodies();  // the body rows' right-hand side for new trial accelerations
+  void pressure_poisson_update_boundaries();  // the boundary rows' right-hand side for new trial accelerations
   void pressure_poisson_solve();  // throws if the solve does not converge
   void corrector(double dt);      // u = u* - dt grad P / rho0;  x += dt u: the two below
-  void pressure_acceleration();   // -grad P / rho0 of the water (and the reactions on the bodies)
-  void pressure_reactions();      // the reactions on the bodies only (a strong coupling's sub-iterations)
+  void pressure_acceleration();   // -grad P / rho0 of the water (and the reactions on the boundaries)
+  void pressure_reactions();      // the reactions on the boundaries only (for repeated solves of one step)
   void advance(double dt);        // u += dt a, free-surface impermeability, x += dt u
   // After the corrector: water pairs nearer than dx/2 parted (particle_collisions.hpp); how many.
   std::size_t particle_collisions() { return collisions_.apply(p_, neighbours_, fluid_count_, trapped_, 0.5 * dx_); }
@@ -84,12 +84,12 @@ class Isph {
   const NeighbourList<Dim>& neighbours() const { return neighbours_; }
   const Kernel<Dim>& kernel() const { return kernel_; }
   const IsphParameters<Dim>& parameters() const { return par_; }
-  // With body_reactions: the force (per unit depth in 2D) that the water exerted over the last step on
-  // each body particle, the exact opposite of the viscous and pressure terms the water received from it;
-  // on a water particle, the force its impermeability at a body took from that body (reaction_body,
-  // else -1). Summed per body by the coupling.
+  // With boundary_reactions: the force (per unit depth in 2D) that the water exerted over the last step on
+  // each boundary particle, the exact opposite of the viscous and pressure terms the water received from it;
+  // on a water particle, the force its impermeability at a boundary took from its owner (reaction_owner,
+  // else -1). Summed per owner outside the water.
   const std::vector<Vec<Dim>>& reaction() const { return reaction_; }
-  const std::vector<std::int32_t>& reaction_body() const { return reaction_body_; }
+  const std::vector<std::int32_t>& reaction_owner() const { return reaction_owner_; }
 
  private:
   Particles<Dim>& p_;
@@ -109,8 +109,8 @@ class Isph {
   std::vector<Eigen::Matrix<double, Dim, Dim>> correction_;  // of the pressure gradient, per particle
   std::vector<std::uint8_t> water_only_;  // per particle: all its neighbours are water (summation_density)
   std::vector<Vec<Dim>> reaction_, viscous_reaction_, pressure_acceleration_;
-  std::vector<std::int32_t> reaction_body_;
-  std::vector<std::uint32_t> contacts_;  // per body: free-surface water particles that ran into it this step
+  std::vector<std::int32_t> reaction_owner_;
+  std::vector<std::uint32_t> contacts_;  // per owner: free-surface water particles that ran into it this step
   std::vector<double> nu_t_;  // eddy viscosity per particle, m^2/s
   double largest_nu_t_ = 0;
   const std::vector<double>* eddy() const { return par_.smagorinsky > 0 ? &nu_t_ : nullptr; }  // null: none

@@ -10,18 +10,20 @@
 
 namespace flotsam {
 
-// Written as the HDF5 `kind` dataset: keep the values stable.
-//   body:  the boundary particles of a Bullet body (a moving wall to the water);
-//   solid: the particles of a Koshizuka-Oka passively moving solid, solved as fluid of the body's density
-//          and then given the body's rigid motion (bodies/passive_solid.hpp);
-//   rigid: the particles of a Bullet body under ISPH, solved as fluid of the body's density, whose change
-//          over the step is the water's force on the body; it meets walls and other solids through
-//          Bullet's contacts only, not through the pressure (pressure_coupled).
-enum class ParticleKind : std::uint8_t { water = 0, wall = 1, body = 2, solid = 3, rigid = 4 };
+// Written as the HDF5 `kind` dataset: keep the values stable. The fluid sees owners, not what owns them:
+// an owner is a group of particles that something outside the water moves as one (bodies/ does).
+//   wall:     the tank's walls, fixed or moved with the tank;
+//   boundary: a wall with an owner, whose velocity and acceleration the owner sets each step (a moving
+//             wall to the water; a fixed one for an owner that never moves);
+//   solid:    solved as fluid of its own material density, then moved as one with its owner's other
+//             particles (velocity averaging, bodies/passive_solid.hpp);
+//   rigid:    the same, but coupled by the pressure to the water and its own owner only; what it meets
+//             besides is its owner's to resolve (pressure_coupled).
+enum class ParticleKind : std::uint8_t { water = 0, wall = 1, boundary = 2, solid = 3, rigid = 4 };
 
 // Takes part in the flow equations (predictor, pressure solve, pressure gradient) as fluid.
 inline bool is_fluid(ParticleKind k) { return k == ParticleKind::water || k == ParticleKind::solid || k == ParticleKind::rigid; }
-// A solid's particle solved as fluid of its body's density (solid or rigid).
+// A particle solved as fluid of its own material density (solid or rigid).
 inline bool is_solid(ParticleKind k) { return k == ParticleKind::solid || k == ParticleKind::rigid; }
 
 template <int Dim>
@@ -34,23 +36,23 @@ struct Particles {
   std::vector<V> normal;        // wall: unit normal into the water; water: zero
   std::vector<double> pressure;
   std::vector<double> density;  // kernel summation density
-  std::vector<double> material_density;  // rho0 of the water; a solid particle's: its body's density
+  std::vector<double> material_density;  // rho0 of the water; a solid or rigid particle's: its own
   std::vector<std::uint8_t> free_surface;
   std::vector<ParticleKind> kind;
   std::vector<std::uint32_t> id;  // stable identity: particles are re-sorted for locality
-  std::vector<std::int32_t> body;  // body and solid particles: their body's index; -1 for water and walls
-  std::vector<V> local;            // body and solid particles: position in the body's frame (about its centre of mass)
-  std::vector<V> local_normal;     // body and solid particles: outward normal of the nearest surface, body frame
+  std::vector<std::int32_t> owner;  // boundary, solid and rigid particles: their owner's index; -1 for water and walls
+  std::vector<V> local;             // owned particles: position in the owner's frame (about its centre of mass)
+  std::vector<V> local_normal;      // owned particles: outward normal of the nearest surface, owner's frame
 
   // Whether the projection couples i and j (the pressure system's pair, the pressure gradient, the
-  // viscous term): always, except a rigid particle with a wall or another body's particle, which Bullet's
-  // contacts hold (through the pressure, a body resting on the floor took no weight on its contacts and
-  // so no friction, and slid).
+  // viscous term): always, except a rigid particle with a wall or another owner's particle: its owner's
+  // contacts hold those (through the pressure, a rigid group resting on the floor put no weight on its
+  // contacts and so had no friction, and slid).
   bool pressure_coupled(std::size_t i, std::size_t j) const {
     const ParticleKind a = kind[i], b = kind[j];
     if (a != ParticleKind::rigid && b != ParticleKind::rigid) return true;
     if (a == ParticleKind::water || b == ParticleKind::water) return true;
-    return a == b && body[i] == body[j];
+    return a == b && owner[i] == owner[j];
   }
 
   double mass = 0;    // of a water particle, rho0 V (a solid particle's is material_density V)
@@ -69,7 +71,7 @@ struct Particles {
     material_density.push_back(0.0);
     free_surface.push_back(0);
     kind.push_back(k);
-    body.push_back(-1);
+    owner.push_back(-1);
     local.push_back(V::Zero());
     local_normal.push_back(V::Zero());
   }
@@ -81,7 +83,7 @@ struct Particles {
     a.put("particles/pressure", pressure), a.put("particles/density", density);
     a.put("particles/material_density", material_density);
     a.put_integers("particles/free_surface", free_surface), a.put_integers("particles/kind", kind);
-    a.put_integers("particles/id", id), a.put_integers("particles/body", body);
+    a.put_integers("particles/id", id), a.put_integers("particles/owner", owner);
     a.put("particles/local", local), a.put("particles/local_normal", local_normal);
     a.put("particles/mass", mass), a.put("particles/volume", volume);
   }
@@ -91,12 +93,12 @@ struct Particles {
     pressure = a.reals("particles/pressure"), density = a.reals("particles/density");
     material_density = a.reals("particles/material_density");
     a.get_integers("particles/free_surface", free_surface), a.get_integers("particles/kind", kind);
-    a.get_integers("particles/id", id), a.get_integers("particles/body", body);
+    a.get_integers("particles/id", id), a.get_integers("particles/owner", owner);
     a.get("particles/local", local), a.get("particles/local_normal", local_normal);
     mass = a.real("particles/mass"), volume = a.real("particles/volume");
     const std::size_t n = position.size();
     for (std::size_t m : {velocity.size(), acceleration.size(), normal.size(), pressure.size(), density.size(),
-                          material_density.size(), free_surface.size(), kind.size(), id.size(), body.size(),
+                          material_density.size(), free_surface.size(), kind.size(), id.size(), owner.size(),
                           local.size(), local_normal.size()})
       if (m != n) throw std::runtime_error("checkpoint: the particles' fields are of different lengths");
   }
@@ -120,7 +122,7 @@ struct Particles {
     permute(free_surface, order, scratch_u8_);
     permute(kind, order, scratch_kind_);
     permute(id, order, scratch_u32_);
-    permute(body, order, scratch_i32_);
+    permute(owner, order, scratch_i32_);
     permute(local, order, scratch_vec_);
     permute(local_normal, order, scratch_vec_);
   }
@@ -143,7 +145,7 @@ struct Particles {
   }
 
   // Keeps the particles for which keep(i) is true, in order, and renumbers their ids 0..n-1
-  // (set-up only: water that a body displaces is removed before the run starts).
+  // (set-up only: water that an owner's particles displace is removed before the run starts).
   template <class Keep>
   void retain(Keep&& keep) {
     std::vector<std::uint32_t> order;
@@ -156,7 +158,7 @@ struct Particles {
       field.swap(out);
     };
     take(position), take(velocity), take(acceleration), take(normal), take(pressure), take(density), take(material_density);
-    take(free_surface), take(kind), take(body), take(local), take(local_normal);
+    take(free_surface), take(kind), take(owner), take(local), take(local_normal);
     id.resize(order.size());
     for (std::size_t i = 0; i < order.size(); ++i) id[i] = static_cast<std::uint32_t>(i);
   }

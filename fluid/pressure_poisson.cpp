@@ -59,7 +59,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double F, double lap) {
       if (!p.pressure_coupled(i, j)) return;  // a rigid particle meets walls and other solids through contacts
       const bool water_j = is_fluid(p.kind[j]);
-      by_body = by_body || p.kind[j] == ParticleKind::body;
+      by_body = by_body || p.kind[j] == ParticleKind::boundary;
       if (!water && !water_j) return;  // a wall row averages over water only
       const double a = lap * density_weight(p, i, j, rho0);
       diag += a;
@@ -89,7 +89,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
     // take it as walls. At the tank's walls the mean is over the first column of water only (over the
     // whole support, still water sloshed from about 11 s), but where a body's particles are in the
     // support over the whole of it (docs/methods.md, "One ISPH step", the walls' condition).
-    const bool walled = p.kind[i] != ParticleKind::body || is_walled_row(p, i);
+    const bool walled = p.kind[i] != ParticleKind::boundary || is_walled_row(p, i);
     const bool first_only = p.kind[i] == ParticleKind::wall && !by_body;
     const double approach = first_only ? (first_weight > 0 ? first_sum / first_weight : 0.0) : approach_sum / diag;
     impact_[row] = !water && diag > 0 && walled ? rho0 * inv_dt * approach * depth_sum : 0.0;
@@ -115,7 +115,7 @@ void PressurePoisson<Dim>::update_moving_rows(const Particles<Dim>& p, const Ker
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t row = 0; row < m; ++row) {
     const std::uint32_t i = particle_of_[row];
-    if (p.kind[i] != ParticleKind::body) continue;
+    if (p.kind[i] != ParticleKind::boundary) continue;
     if (pin_[row]) {
       b_[row] = 0.0;
       continue;

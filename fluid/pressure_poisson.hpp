@@ -14,9 +14,8 @@
 //     the water rows share their off-diagonal entries: the system stays a weighted graph Laplacian,
 //     symmetric and positive definite once the Dirichlet rows are out (CG and Cholesky apply);
 //     walls beyond the reach of water take no part.
-// A solid's particles solved as fluid (kinds solid and rigid: a passive solid, a Bullet body in the
-// projection) are rows like interior water, of their body's density; a rigid one's pairs with walls and
-// other solids are left out (Particles::pressure_coupled). Every pair weight a_ij carries
+// Particles solved as fluid of their own material density (kinds solid and rigid) are rows like
+// interior water; a rigid one's pairs with walls and other owners' particles are left out (Particles::pressure_coupled). Every pair weight a_ij carries
 // 2 rho0 / (rho_i + rho_j) (sph.hpp density_weight), the variable-density Laplacian rho0 div(grad P / rho),
 // and is 1 between water particles.
 // A connected part of the system with no free-surface neighbour (a closed tank full of water, a film
@@ -46,14 +45,14 @@ class PressurePoisson {
   // water in free fall (grad P = 0) keeps P = 0. Call before assemble(), once per step.
   void set_free_surface_pressure(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const Kernel<Dim>& k,
                                  const std::vector<Eigen::Matrix<double, Dim, Dim>>& correction, double dx);
-  // The right-hand side of the body rows again, for the bodies' new trial accelerations (the matrix
-  // depends on the positions only: a strong coupling's sub-iterations reuse it, and its preconditioner).
+  // The right-hand side of the boundary rows again, for their owners' new trial accelerations (the matrix
+  // depends on the positions only: repeated solves of one step reuse it, and its preconditioner).
   void update_moving_rows(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, double rho0,
                           const Vec<Dim>& gravity);
-  // The bodies (by index) whose particles hold water in or stand fixed, as a tank's walls do: a
-  // container's and an obstacle's rows take the walls' impact condition, without which a shoreline on a
+  // The owners (by index) whose boundary holds water in or stands fixed, as a tank's walls do: their
+  // rows (a container's, an obstacle's) take the walls' impact condition, without which a shoreline on a
   // container's tilted floor blew up (docs/methods.md).
-  void set_walled_bodies(std::vector<std::uint8_t> walled) { walled_ = std::move(walled); }
+  void set_walled_owners(std::vector<std::uint8_t> walled) { walled_ = std::move(walled); }
   // Solves, warm-started from the particles' current pressure, and writes the result back to them;
   // the water's tension clipped to 0 unless told otherwise (the projection's linear part, for
   // Isph::projection_energy_gain).
@@ -66,7 +65,7 @@ class PressurePoisson {
  private:
   void pin_floating_components(const Particles<Dim>& p);
   bool is_walled_row(const Particles<Dim>& p, std::size_t i) const {
-    return p.kind[i] == ParticleKind::body && static_cast<std::size_t>(p.body[i]) < walled_.size() && walled_[p.body[i]];
+    return p.kind[i] == ParticleKind::boundary && static_cast<std::size_t>(p.owner[i]) < walled_.size() && walled_[p.owner[i]];
   }
 
   SystemMatrix A_;
@@ -78,7 +77,7 @@ class PressurePoisson {
   std::vector<std::int64_t> component_state_;
   std::vector<std::uint8_t> pin_;
   std::vector<double> surface_pressure_;  // scratch of set_free_surface_pressure
-  std::vector<std::uint8_t> walled_;      // per body: 1 for a container or an obstacle
+  std::vector<std::uint8_t> walled_;      // per owner: 1 where its boundary holds water in or stands fixed
   std::vector<double> impact_;            // per row: the impact condition's share of the right-hand side
   std::size_t pinned_ = 0;
 };

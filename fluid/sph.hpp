@@ -112,7 +112,7 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
       water = water && p.kind[j] == ParticleKind::water;
       if (p.kind[j] != ParticleKind::water) {
         by_fluid_body = by_fluid_body || is_solid(p.kind[j]);
-        const std::int64_t id = p.kind[j] == ParticleKind::wall ? -1 : p.body[j];
+        const std::int64_t id = p.kind[j] == ParticleKind::wall ? -1 : p.owner[j];
         if (owner == none) owner = id;
         else in_gap = in_gap || id != owner;
       }
@@ -120,7 +120,7 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
         ++fluid;
         return;
       }
-      const std::int64_t id = p.kind[j] == ParticleKind::wall ? -1 : p.body[j];
+      const std::int64_t id = p.kind[j] == ParticleKind::wall ? -1 : p.owner[j];
       if (solid == none) solid = id;
       else between = between || id != solid;
     });

@@ -130,11 +130,11 @@ void Wcsph<Dim>::rates() {
     p.acceleration[i] = a + par_.gravity;
     return a.norm();
   });
-  if (par_.body_reactions) {
+  if (par_.boundary_reactions) {
     reaction_.resize(n);
     for_each_particle(n, [&](std::ptrdiff_t j) {
       reaction_[j] = Vec<Dim>::Zero();
-      if (p.kind[j] != ParticleKind::body) return;
+      if (p.kind[j] != ParticleKind::boundary) return;
       for_each_neighbour(p, nl, j, [&](std::uint32_t i, const Vec<Dim>& xji, double r) {
         if (p.kind[i] != ParticleKind::water) return;
         const double vx = (p.velocity[i] - p.velocity[j]).dot(-xji);

@@ -30,7 +30,7 @@ struct WcsphParameters {
   double delta = 0.1;                   // density diffusion coefficient
   double cfl = 0.4;                     // on eq. (16)
   double max_dt = 1e-3;
-  bool body_reactions = false;          // record the water's force on the body particles
+  bool boundary_reactions = false;          // record the water's force on the boundary particles
 };
 
 template <int Dim>
@@ -57,11 +57,11 @@ class Wcsph {
 
   const NeighbourList<Dim>& neighbours() const { return neighbours_; }
   const WcsphParameters<Dim>& parameters() const { return par_; }
-  // With body_reactions: the force (per unit depth in 2D) of the water on each body particle at the last
+  // With boundary_reactions: the force (per unit depth in 2D) of the water on each boundary particle at the last
   // evaluation (full_step's, at n+1/2, the one the water's velocity update uses): the exact opposite of
-  // the pair terms the water received from it, so that water and bodies exchange momentum exactly.
+  // the pair terms the water received from it, so that water and boundaries exchange momentum exactly.
   const std::vector<Vec<Dim>>& reaction() const { return reaction_; }
-  const std::vector<std::int32_t>& reaction_body() const { return p_.body; }
+  const std::vector<std::int32_t>& reaction_owner() const { return p_.owner; }
 
  private:
   void rates();  // wall pressure, then drho/dt (drho_) and dv/dt (acceleration) of the water

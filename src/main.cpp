@@ -38,7 +38,7 @@ void print_plan(const Simulation<Dim>& sim) {
   if (const std::string plan = sim.fluid().plan(); !plan.empty()) fmt::print("{}\n", plan);
   fmt::print("particles: {} water, {} wall, {} body (shells and obstacles), {} solid (koshizuka-oka), {} rigid (bodies "
              "solved in the projection) ({} in all); h = {:.6g} m\n",
-             p.count(ParticleKind::water), p.count(ParticleKind::wall), p.count(ParticleKind::body),
+             p.count(ParticleKind::water), p.count(ParticleKind::wall), p.count(ParticleKind::boundary),
              p.count(ParticleKind::solid), p.count(ParticleKind::rigid), p.size(), sim.smoothing_length());
   if (const auto* b = sim.bodies()) {
     for (const auto& body : b->bodies()) {

@@ -448,7 +448,7 @@ void Output::write_frame_now(double time, const Particles<Dim>& p) {
   }
   if (impl_->has_body) {  // each particle's body index (obstacles after the bodies), -1 for water and walls
     std::vector<std::int32_t> b(n);
-    for (std::size_t i = 0; i < n; ++i) b[i] = p.body[by_id_[i]];
+    for (std::size_t i = 0; i < n; ++i) b[i] = p.owner[by_id_[i]];
     append(impl_->frame_body, b, start, H5::PredType::NATIVE_INT32);
   }
   // The frame's rows, then its offset and count, then (once they are on disk) its time, the record that

@@ -294,7 +294,7 @@ void Simulation<Dim>::add_body_stages(const std::string& wrench_what) {
   for (const auto& c : couplings_) c->add_wrench_stages(*fluid_);
   if (!bodies_->has_bullet()) return;
   add_stage("body_wrench", wrench_what,
-            [this] { bodies_->gather_wrench(particles_, fluid_->reaction(), fluid_->reaction_body()); });
+            [this] { bodies_->gather_wrench(particles_, fluid_->reaction(), fluid_->reaction_owner()); });
   add_stage("bullet_step",
             tank_motion_.moves() ? "Bullet: wrench, gravity and contacts over dt, the tank's walls moved with it (kinematic); "
                                    "body particles placed from the bodies"
@@ -586,7 +586,7 @@ void Simulation<Dim>::stop_at_bad_particle(std::ptrdiff_t bad) const {
   const std::string what =
       kind == ParticleKind::water ? "water particle"
       : kind == ParticleKind::wall ? "wall particle"
-      : fmt::format("particle of body '{}'", bodies_ ? bodies_->bodies()[particles_.body[bad]].input.name : "?");
+      : fmt::format("particle of body '{}'", bodies_ ? bodies_->bodies()[particles_.owner[bad]].input.name : "?");
   throw std::runtime_error(fmt::format(
       "unstable at step {}, t = {:.6g} s: {} {} {} (x = [{}] m, u = [{}] m/s, P = {:.4g} Pa); "
       "try {}",

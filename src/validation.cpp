@@ -120,7 +120,7 @@ double Validation<Dim>::quantity(Entry& e, const Particles<Dim>& p, const RigidB
   const Vec<Dim> up = up_;
   const int index = e.body;
   const double lowest =
-      min_over_particles(n, none, [&](std::ptrdiff_t i) { return p.body[i] == index ? p.position[i].dot(up) : none; });
+      min_over_particles(n, none, [&](std::ptrdiff_t i) { return p.owner[i] == index ? p.position[i].dot(up) : none; });
   return level - (lowest - half_spacing_);
 }
 

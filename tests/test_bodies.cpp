@@ -452,12 +452,12 @@ TEST_CASE("an impact of surface water moves the body but is left out of its next
   const double mass = bodies.bodies()[0].mass;
   REQUIRE(mass == Approx(10.0));
   Particles<2> p;
-  p.add(Vec<2>(1, 1.05), ParticleKind::body);  // on the box's top face
-  p.body[0] = 0;
+  p.add(Vec<2>(1, 1.05), ParticleKind::boundary);  // on the box's top face
+  p.owner[0] = 0;
   p.add(Vec<2>(1.1, 1.0), ParticleKind::water);  // ran into its right face
   const std::vector<Vec<2>> reaction{Vec<2>(0, 20), Vec<2>(30, 0)};
-  const std::vector<std::int32_t> reaction_body{0, 0};
-  bodies.gather_wrench(p, reaction, reaction_body);
+  const std::vector<std::int32_t> reaction_owner{0, 0};
+  bodies.gather_wrench(p, reaction, reaction_owner);
   const auto& body = bodies.bodies()[0];
   CHECK(body.force.x() == Approx(30.0));
   CHECK(body.force.y() == Approx(20.0));
@@ -474,7 +474,7 @@ TEST_CASE("an impact of surface water moves the body but is left out of its next
   // An explicitly coupled body's next solve takes its prediction as it is: the impact stays in it.
   in.coupling = CouplingModel::bullet_explicit;
   RigidBodies<2> explicit_bodies({in}, g, 1.0, 0.01, Vec<2>(0, 0), Vec<2>(2, 2), {true, true, true, true});
-  explicit_bodies.gather_wrench(p, reaction, reaction_body);
+  explicit_bodies.gather_wrench(p, reaction, reaction_owner);
   explicit_bodies.step(dt, dt);
   CHECK(explicit_bodies.bodies()[0].acceleration.x() == Approx(30.0 / mass).epsilon(1e-9));
 }

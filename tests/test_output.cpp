@@ -174,7 +174,7 @@ output: { every: 0.005 }
     Simulation<2> sim(scene);
     run_with_output(sim, path);
     steps = sim.steps();
-    body_particles = sim.particles().count(ParticleKind::body);
+    body_particles = sim.particles().count(ParticleKind::boundary);
   }
   H5::H5File f(path, H5F_ACC_RDONLY);
   H5::Group g = f.openGroup("/bodies/c");

@@ -89,7 +89,7 @@ TEST_CASE("which bullet bodies are solved in the projection", "[bodies][projecte
     s.replace(s.find("FLUID"), 5, fluid);
     Simulation<2> sim(load_scene_text(s + "  - { name: b, shape: { circle: 0.06 }, density: 500, position: [0.3, 0.3]" + extra + " }\n", "k.yaml"));
     const auto& p = sim.particles();
-    return std::pair{p.count(ParticleKind::rigid), p.count(ParticleKind::body)};
+    return std::pair{p.count(ParticleKind::rigid), p.count(ParticleKind::boundary)};
   };
   CHECK(kinds("isph", "").first > 0);
   CHECK(kinds("isph", "").second == 0);

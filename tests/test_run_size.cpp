@@ -22,7 +22,7 @@ void compare(const std::string& scene_file) {
   CHECK(r.water >= static_cast<double>(p.count(ParticleKind::water)));  // bodies take some of the water's room
   CHECK(r.water <= 1.2 * static_cast<double>(p.count(ParticleKind::water)) + 1);
   CHECK(r.wall == static_cast<double>(p.count(ParticleKind::wall)));
-  const double body = static_cast<double>(p.count(ParticleKind::body) + p.count(ParticleKind::solid) + p.count(ParticleKind::rigid));
+  const double body = static_cast<double>(p.count(ParticleKind::boundary) + p.count(ParticleKind::solid) + p.count(ParticleKind::rigid));
   CHECK(r.body >= body);
   CHECK(r.body <= 3 * body + 1);
 }

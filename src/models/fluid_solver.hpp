@@ -26,7 +26,7 @@ class FluidSolver {
   // The water's force (per unit depth in 2D) on each boundary particle over the last step, and on a
   // water particle the body its impermeability took it from (-1: none): what the bodies sum.
   virtual const std::vector<Vec<Dim>>& reaction() const = 0;
-  virtual const std::vector<std::int32_t>& reaction_body() const = 0;
+  virtual const std::vector<std::int32_t>& reaction_owner() const = 0;
   virtual const NeighbourList<Dim>& neighbours() const = 0;
   // A pressure solve a step (the statistics' CG columns; the strong coupling's rows): its last report.
   virtual bool solves_pressure() const = 0;

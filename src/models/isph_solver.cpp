@@ -29,12 +29,12 @@ IsphParameters<Dim> isph_parameters(const RunContext<Dim>& run) {
   par.time_step.max_dt = scene.time.max_dt;
   par.shifting = scene.fluid.shifting;
   par.smagorinsky = scene.fluid.turbulence == Turbulence::smagorinsky ? scene.fluid.smagorinsky_constant : 0.0;
-  par.body_reactions = run.bodies && run.bodies->has_bullet();
-  for (const auto& b : scene.bodies) par.walled_bodies.push_back(holds_water(b.shape));
-  par.walled_bodies.resize(scene.bodies.size() + scene.obstacles.size(), 1);  // obstacles are walls
+  par.boundary_reactions = run.bodies && run.bodies->has_bullet();
+  for (const auto& b : scene.bodies) par.walled_owners.push_back(holds_water(b.shape));
+  par.walled_owners.resize(scene.bodies.size() + scene.obstacles.size(), 1);  // obstacles are walls
   if (run.bodies)
     for (const auto& b : run.bodies->bodies())
-      par.body_masses.push_back(b.input.obstacle ? std::numeric_limits<double>::infinity()
+      par.owner_inertia.push_back(b.input.obstacle ? std::numeric_limits<double>::infinity()
                                                  : b.mass / (Dim == 2 ? scene.depth : 1.0));
   return par;
 }

@@ -13,7 +13,7 @@ class IsphSolver final : public FluidSolver<Dim> {
   void assemble() override;
   void prepare() override;
   const std::vector<Vec<Dim>>& reaction() const override { return f_.reaction(); }
-  const std::vector<std::int32_t>& reaction_body() const override { return f_.reaction_body(); }
+  const std::vector<std::int32_t>& reaction_owner() const override { return f_.reaction_owner(); }
   const NeighbourList<Dim>& neighbours() const override { return f_.neighbours(); }
   bool solves_pressure() const override { return true; }
   SolveReport last_solve() const override { return f_.last_solve(); }

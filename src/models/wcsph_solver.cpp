@@ -62,7 +62,7 @@ WcsphParameters<Dim> wcsph_parameters(const RunContext<Dim>& run) {
   par.delta = scene.fluid.wcsph.diffusion_coefficient;
   par.cfl = scene.fluid.wcsph.cfl;
   par.max_dt = scene.time.max_dt;
-  par.body_reactions = run.bodies && run.bodies->has_bullet();
+  par.boundary_reactions = run.bodies && run.bodies->has_bullet();
   return par;
 }
 }  // namespace

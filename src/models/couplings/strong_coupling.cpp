@@ -33,10 +33,10 @@ void StrongCoupling<Dim>::iterate(Isph<Dim>& f) {
   for (int k = 0;; ++k) {
     // the matrix depends on the positions only: assembled once, then the body rows' sources
     if (k == 0) f.pressure_poisson_assembly(run_.clock.dt);
-    else f.pressure_poisson_update_bodies();
+    else f.pressure_poisson_update_boundaries();
     solve(f);
     f.pressure_reactions();  // the water's own pressure acceleration once, in the corrector
-    bodies.gather_wrench(run_.particles, f.reaction(), f.reaction_body());
+    bodies.gather_wrench(run_.particles, f.reaction(), f.reaction_owner());
     const double residual = relax();
     record.iterations = k + 1;
     record.residual = residual;
@@ -50,10 +50,10 @@ void StrongCoupling<Dim>::iterate(Isph<Dim>& f) {
       // The step goes on with its best iterate, its pressure solved again, as implicit coupling codes go
       // on at their limit, and the run says so at the end (docs/methods.md, "Rigid bodies").
       const double best = restore_best();
-      f.pressure_poisson_update_bodies();
+      f.pressure_poisson_update_boundaries();
       solve(f);
       f.pressure_reactions();
-      bodies.gather_wrench(run_.particles, f.reaction(), f.reaction_body());
+      bodies.gather_wrench(run_.particles, f.reaction(), f.reaction_owner());
       record.residual = best;
       record.shortfall.add(run_.clock.time, best, bodies.bodies()[worst_].input.name);
       break;
