@@ -20,17 +20,14 @@
 namespace flotsam {
 
 namespace {
-template <int Dim>
-Vec3 to3(const Vec<Dim>& v) {
-  Vec3 out = Vec3::Zero();
-  for (int d = 0; d < Dim; ++d) out[d] = v[d];
-  return out;
+BodyCoupling resolved_coupling(const RigidBodyInput& in) {
+  if (in.obstacle) return BodyCoupling::obstacle;
+  if (in.coupling == CouplingModel::koshizuka_oka) return BodyCoupling::passive_solid;
+  if (in.projected) return BodyCoupling::projected;
+  return in.coupling == CouplingModel::bullet_explicit ? BodyCoupling::explicit_shell : BodyCoupling::strong_shell;
 }
-template <int Dim>
-Vec<Dim> from3(const Vec3& v) {
-  Vec<Dim> out;
-  for (int d = 0; d < Dim; ++d) out[d] = v[d];
-  return out;
+ParticleKind particle_kind(BodyCoupling c) {
+  return c == BodyCoupling::passive_solid ? ParticleKind::solid : c == BodyCoupling::projected ? ParticleKind::rigid : ParticleKind::boundary;
 }
 // A hinged body's turn about its axis from orientation 0: the twist of its quaternion.
 template <int Dim>
@@ -204,14 +201,11 @@ RigidBodies<Dim>::RigidBodies(const std::vector<RigidBodyInput>& inputs, const V
       for (int d = 0; d < Dim; ++d) b.shape.centre_of_mass[d] = mp.centre[d];
       b.state.position = in.position + in.orientation * mp.centre;  // the scene places the shape's centre
     }
-    b.passive = in.coupling == CouplingModel::koshizuka_oka;
-    b.strong = (in.coupling == CouplingModel::bullet || in.coupling == CouplingModel::bullet_shell) && !in.projected;
-    b.projected = in.projected;
+    b.coupling = resolved_coupling(in);
     b.held = in.held_until > 0;
     if (in.obstacle) {
-      b.strong = false;
       b.bullet = world_->add_obstacle(b.shape.bullet_shape(depth, margin), b.state, in.friction, in.restitution);
-    } else if (!b.passive) {
+    } else if (b.coupling != BodyCoupling::passive_solid) {
       of_bullet_.push_back(bodies_.size());
       b.bullet = world_->add_body(b.shape.bullet_shape(depth, margin), b.mass, b.inertia, b.state, in.friction, in.restitution);
       if (in.hinge) {  // the pivot and axis in the body's frame
@@ -234,9 +228,9 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     auto& b = bodies_[k];
     // a passive solid is fluid to the projection all through: filled, not a shell
-    sample_body(b.shape, dx_, b.projected ? std::numeric_limits<double>::infinity() : support, samples[k], normals[k]);
-    if (!b.projected) continue;
-    if (!b.passive) {
+    sample_body(b.shape, dx_, b.filled() ? std::numeric_limits<double>::infinity() : support, samples[k], normals[k]);
+    if (!b.filled()) continue;
+    if (b.coupling == BodyCoupling::projected) {
       // Bullet's: its centre and inertia are the shape's, and its particles carry the body's density, so
       // that its force, (M / N) sum of their accelerations, is the gradient's integral over the shape's
       // volume, not the particles' (which may be larger: docs/methods.md).
@@ -273,7 +267,7 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
   });
   for (std::size_t k = 0; k < bodies_.size(); ++k) {
     for (std::size_t s = 0; s < samples[k].size(); ++s) {
-      p.add(Vec<Dim>::Zero(), bodies_[k].passive ? ParticleKind::solid : bodies_[k].projected ? ParticleKind::rigid : ParticleKind::boundary);
+      p.add(Vec<Dim>::Zero(), particle_kind(bodies_[k].coupling));
       p.material_density.back() = bodies_[k].solid_density;  // 0 for a Bullet body: the water's, set later
       p.owner.back() = static_cast<std::int32_t>(k);
       p.local.back() = samples[k][s];
@@ -340,7 +334,7 @@ void RigidBodies<Dim>::gather_wrench(const Particles<Dim>& p, const std::vector<
   // 2D forces are per metre of depth
   const double scale = Dim == 2 ? depth_ : 1.0;
   for (std::size_t b = 0; b < nb; ++b) {
-    if (bodies_[b].projected) continue;  // its wrench is its particles' change (move_passive_solids, gather_projected_wrench)
+    if (bodies_[b].filled()) continue;  // its wrench is its particles' change (its coupling gathers it)
     Vec3 f = Vec3::Zero(), tq = Vec3::Zero(), fi = Vec3::Zero(), ti = Vec3::Zero();
     for (int t = 0; t < threads; ++t) {
       f += partial_force_[t * nb + b], tq += partial_torque_[t * nb + b];
@@ -356,7 +350,7 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
   if (!world_) return;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     auto& body = bodies_[b];
-    if (body.passive || body.input.obstacle) continue;
+    if (body.coupling == BodyCoupling::passive_solid || body.input.obstacle) continue;
     previous_[b] = body.state;
     body.held = end_time - dt < body.input.held_until - 1e-12 * dt;  // released in the step that passes it
     body.joint_torque = Vec3::Zero();
@@ -371,7 +365,7 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
   world_->step(dt);
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     auto& body = bodies_[b];
-    if (body.passive) continue;
+    if (body.coupling == BodyCoupling::passive_solid) continue;
     if (body.input.obstacle) {  // what the bodies' contacts put on it
       world_->contact_forces(body.bullet, dt, scratch_contacts_);
       body.contact_by_body.assign(bodies_.size(), Vec3::Zero());
@@ -395,8 +389,9 @@ void RigidBodies<Dim>::step(double dt, double end_time) {
     // an impact's impulse, which already stopped the body within this step (carried on, it threw a
     // landing circle back up). A strongly coupled body's first trial leaves out the surface water's
     // impact too; an explicitly coupled one keeps it, as its next solve does (docs/methods.md).
-    const Vec3 force = body.strong ? Vec3(body.force - body.impact_force) : body.force;
-    const Vec3 torque = body.strong ? Vec3(body.torque - body.impact_torque) : body.torque;
+    const bool strong = body.coupling == BodyCoupling::strong_shell;
+    const Vec3 force = strong ? Vec3(body.force - body.impact_force) : body.force;
+    const Vec3 torque = strong ? Vec3(body.torque - body.impact_torque) : body.torque;
     body.acceleration = predicted_acceleration(body, gravity_, force, torque);
     body.angular_acceleration = predicted_angular_acceleration(body, gravity_, force, torque);
   }
@@ -485,87 +480,6 @@ void RigidBodies<Dim>::move_tank(const Vec<Dim>& c, const Vec<Dim>& d, const Eig
 }
 
 template <int Dim>
-void RigidBodies<Dim>::move_passive_solids(Particles<Dim>& p, double dt) {
-  // One pass over the particles: per-thread sums per body, added up in thread order (reproducible).
-  const std::size_t nb = bodies_.size();
-  const int threads = flotsam::threads();
-  partial_moments_.assign(threads * nb, SolidMoments{});
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  for_each_particle_by_thread(n, [&](std::ptrdiff_t i, int t) {
-    if (p.kind[i] != ParticleKind::solid || !bodies_[p.owner[i]].passive) return;
-    const std::int32_t b = p.owner[i];
-    partial_moments_[t * nb + b].add(to3<Dim>(p.position[i]) - bodies_[b].state.position, to3<Dim>(p.velocity[i]));
-  });
-  for (std::size_t b = 0; b < nb; ++b) {
-    auto& body = bodies_[b];
-    if (!body.passive) continue;
-    SolidMoments m;
-    for (int t = 0; t < threads; ++t) m += partial_moments_[t * nb + b];
-    const Eigen::Matrix3d R = body.state.orientation.toRotationMatrix();
-    const Eigen::Matrix3d inertia = R * body.particle_inertia * R.transpose();  // world frame, per particle mass
-    const RigidMotion motion = rigid_motion(m, inertia, Dim == 2);
-    const double particle_mass = body.mass / static_cast<double>(body.particles);
-    // What the water did to the body over the step: its change of momentum less gravity's share.
-    body.acceleration = (motion.velocity - body.state.velocity) / dt;
-    body.angular_acceleration = (motion.angular_velocity - body.state.angular_velocity) / dt;
-    body.force = body.mass * (body.acceleration - gravity_);
-    body.torque = particle_mass * inertia * body.angular_acceleration;
-    body.contact_force = body.contact_torque = Vec3::Zero();
-    // Moved as the water is, with the velocity at the end of the step. What the body keeps is its angular
-    // momentum: turned, an asymmetric body's inertia changes, and so does its angular velocity (keeping
-    // omega instead would drop the gyroscopic term of Euler's equations: no torque-free precession).
-    // The turn is by the angular velocity at mid-step (implicit midpoint, a few fixed-point passes:
-    // second order; turning by the start's gave a precessing brick 1.5 % of its spin wrong after 0.5 s).
-    const Vec3 angular_momentum = inertia * motion.angular_velocity;
-    const Quaternion start = body.state.orientation;
-    auto omega_at = [&](const Quaternion& q) {
-      const Eigen::Matrix3d Rq = q.toRotationMatrix();
-      return angular_velocity(angular_momentum, Rq * body.particle_inertia * Rq.transpose(), Dim == 2);
-    };
-    Vec3 omega_mid = motion.angular_velocity;
-    for (int pass = 0; pass < (Dim == 2 ? 0 : 3); ++pass) omega_mid = omega_at(rotated(start, omega_mid, 0.5 * dt));
-    body.state.velocity = motion.velocity;
-    body.state.position += dt * motion.velocity;
-    body.state.orientation = rotated(start, omega_mid, dt);
-    body.state.angular_velocity = omega_at(body.state.orientation);
-  }
-  place_particles(p);
-}
-
-template <int Dim>
-void RigidBodies<Dim>::gather_projected_wrench(const Particles<Dim>& p, double dt) {
-  const std::size_t nb = bodies_.size();
-  const int threads = flotsam::threads();
-  for (auto* partial : {&partial_force_, &partial_torque_}) partial->assign(threads * nb, Vec3::Zero());
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  const double inv_dt = 1.0 / dt;
-  for_each_particle_by_thread(n, [&](std::ptrdiff_t i, int t) {
-    if (p.kind[i] != ParticleKind::rigid) return;
-    const std::int32_t b = p.owner[i];
-    const RigidBody<Dim>& body = bodies_[b];
-    const RigidState& s = body.state;  // at the start of the step: Bullet has not stepped yet
-    const Vec3 r = s.orientation * to3<Dim>(p.local[i]);
-    const Vec3 a = (to3<Dim>(p.velocity[i]) - s.velocity - s.angular_velocity.cross(r)) * inv_dt - gravity_;
-    partial_force_[t * nb + b] += a;
-    partial_torque_[t * nb + b] += r.cross(a);
-  });
-  for (std::size_t b = 0; b < nb; ++b) {
-    auto& body = bodies_[b];
-    if (!body.projected || body.passive) continue;
-    Vec3 f = Vec3::Zero(), tq = Vec3::Zero();
-    for (int t = 0; t < threads; ++t) f += partial_force_[t * nb + b], tq += partial_torque_[t * nb + b];
-    const double m = body.mass / static_cast<double>(body.particles);
-    body.force = m * f, body.torque = m * tq;
-    body.impact_force = body.impact_torque = Vec3::Zero();
-  }
-}
-
-template <int Dim>
-bool RigidBodies<Dim>::any_projected() const {
-  return std::any_of(bodies_.begin(), bodies_.end(), [](const auto& b) { return b.projected && !b.passive; });
-}
-
-template <int Dim>
 double RigidBodies<Dim>::energy(std::size_t b) const {
   const auto& body = bodies_[b];
   if (body.input.obstacle) return 0.0;
@@ -573,16 +487,11 @@ double RigidBodies<Dim>::energy(std::size_t b) const {
   // rotation about the centre of mass, in the body frame; a passive solid's inertia is its particles'
   const Vec3 w = s.orientation.conjugate() * s.angular_velocity;
   const double rotation =
-      body.passive ? w.dot(body.particle_inertia * w) * body.mass / static_cast<double>(std::max<std::size_t>(body.particles, 1))
+      body.coupling == BodyCoupling::passive_solid ? w.dot(body.particle_inertia * w) * body.mass / static_cast<double>(std::max<std::size_t>(body.particles, 1))
                    : w.dot(body.inertia.cwiseProduct(w));
   double spring = 0;
   if (body.input.hinge) spring = 0.5 * body.input.hinge_stiffness * std::pow(hinge_angle(body), 2);
   return 0.5 * body.mass * s.velocity.squaredNorm() + 0.5 * rotation - body.mass * gravity_.dot(s.position) + spring;
-}
-
-template <int Dim>
-bool RigidBodies<Dim>::any_passive() const {
-  return std::any_of(bodies_.begin(), bodies_.end(), [](const auto& b) { return b.passive; });
 }
 
 namespace {
@@ -654,8 +563,8 @@ void RigidBodies<Dim>::restore(const StateArchive& a) {
 }
 
 template <int Dim>
-bool RigidBodies<Dim>::any_strong() const {
-  return std::any_of(bodies_.begin(), bodies_.end(), [](const auto& b) { return b.strong; });
+bool RigidBodies<Dim>::any(BodyCoupling c) const {
+  return std::any_of(bodies_.begin(), bodies_.end(), [c](const auto& b) { return b.coupling == c; });
 }
 
 template <int Dim>

@@ -22,6 +22,20 @@
 
 namespace flotsam {
 
+// A particle's vector in the bodies' three components (2D: z = 0), and back.
+template <int Dim>
+Vec3 to3(const Vec<Dim>& v) {
+  Vec3 out = Vec3::Zero();
+  for (int d = 0; d < Dim; ++d) out[d] = v[d];
+  return out;
+}
+template <int Dim>
+Vec<Dim> from3(const Vec3& v) {
+  Vec<Dim> out;
+  for (int d = 0; d < Dim; ++d) out[d] = v[d];
+  return out;
+}
+
 struct RigidBodyInput {
   std::string name;
   ShapeSpec shape;  // a mesh's: loaded (closed, in the file's frame, scaled)
@@ -76,11 +90,8 @@ struct RigidBody {
   std::vector<Vec3> contact_by_body;                 // an obstacle: each body's contact force on it, last step
   // The acceleration the pressure solve sees the body with (strong coupling: the converged one).
   Vec3 acceleration = Vec3::Zero(), angular_acceleration = Vec3::Zero();
-  bool strong = true;    // a strongly coupled shell (bullet-shell, and bullet where not projected), else explicit
-  bool passive = false;  // coupling koshizuka-oka
-  // Its particles are fluid to the projection, of the body's density: filled, kind solid (koshizuka-oka)
-  // or rigid (a Bullet body).
-  bool projected = false;
+  BodyCoupling coupling = BodyCoupling::strong_shell;
+  bool filled() const { return flotsam::filled(coupling); }
   bool held = false;     // held where it started (input.held_until not yet reached)
   int bullet = -1;       // the body's index in the Bullet world (-1: passive); an obstacle's among its statics
   // Passive: the inertia of its particles per unit particle mass, body frame (passive_solid.hpp), and the
@@ -115,14 +126,6 @@ class RigidBodies {
   // pressure could turn it), put back to that depth, its velocity into the body taken off; returns how
   // many particles. A container's walls are not looked at.
   std::size_t keep_water_out(Particles<Dim>& p, const NeighbourList<Dim>& nl);
-  // Passive solids: the rigid motion of the velocities the projection gave their particles, the body
-  // moved over dt with it, and its particles placed; force and torque are the rates of change of the
-  // body's momentum and angular momentum less gravity.
-  void move_passive_solids(Particles<Dim>& p, double dt);
-  // Projected Bullet bodies: the water's wrench over the step, the sum of what the projection did to
-  // their particles beyond gravity, m_k (u_k - u_k^n) / dt - m_k g, about the centre of mass.
-  void gather_projected_wrench(const Particles<Dim>& p, double dt);
-  bool any_projected() const;
 
   // A checkpoint: each body's state and last wrench, accelerations and contacts, and the Bullet world
   // (BulletWorld::save). restore() into bodies built from the same scene, after the particles.
@@ -133,9 +136,7 @@ class RigidBodies {
   // A moving tank's pose at the end of the coming Bullet step: x = c + d + R (X - c); teleport: put there
   // at once (the start), not moved there over the step.
   void move_tank(const Vec<Dim>& c, const Vec<Dim>& d, const Eigen::Matrix<double, Dim, Dim>& R, bool teleport = false);
-  bool any_passive() const;
-
-  bool any_strong() const;  // strongly coupled shells (models/couplings/strong_coupling.hpp iterates them)
+  bool any(BodyCoupling c) const;  // some body takes that coupling
   // The accelerations that the last wrench (with the contacts the body is expected to keep, its joint,
   // or its hold) implies for body b.
   Vec3 implied_acceleration(std::size_t b) const;
@@ -146,6 +147,9 @@ class RigidBodies {
   void set_particle_accelerations(Particles<Dim>& p) const;
 
   const std::vector<RigidBody<Dim>>& bodies() const { return bodies_; }
+  // For the coupling that moves body b or gives it the water's wrench (src/models/couplings/).
+  RigidBody<Dim>& coupled_body(std::size_t b) { return bodies_[b]; }
+  const Vec3& gravity() const { return gravity_; }
   // Mechanical energy of body b (J; 2D: of its depth): kinetic, of translation and rotation, gravity's
   // potential -m g . x, and its hinge spring's; 0 for an obstacle.
   double energy(std::size_t b) const;
@@ -162,7 +166,6 @@ class RigidBodies {
   double depth_, dx_;
   // per thread x body, reduced in thread order: the wrench, and the impacts' part of it
   std::vector<Vec3> partial_force_, partial_torque_, partial_impact_force_, partial_impact_torque_;
-  std::vector<SolidMoments> partial_moments_;        // the same, for the passive solids
   std::vector<std::pair<int, Vec3>> tank_walls_;     // Bullet's index and rest centre of each tank wall
   std::vector<std::size_t> of_bullet_;               // Bullet's body index -> the body's index here
   std::vector<Vec3> scratch_contacts_;               // per Bullet body

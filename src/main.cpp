@@ -50,9 +50,9 @@ void print_plan(const Simulation<Dim>& sim) {
       fmt::print("body {}: {} particles, mass {:.6g} kg, volume {:.6g} m^3, inertia [{:.4g}, {:.4g}, {:.4g}] kg m^2, {}",
                  body.input.name, body.particles, body.mass, body.volume, body.inertia[0], body.inertia[1],
                  body.inertia[2], name(body.input.coupling));
-      if (body.passive) fmt::print(" (filled, particles of density {:.6g} kg/m^3)", body.solid_density);
-      else if (body.projected) fmt::print(" (filled, solved in the projection as fluid of density {:.6g} kg/m^3)", body.solid_density);
-      else if (body.strong) fmt::print(" (a shell of boundary particles, strongly coupled)");
+      if (body.coupling == BodyCoupling::passive_solid) fmt::print(" (filled, particles of density {:.6g} kg/m^3)", body.solid_density);
+      else if (body.coupling == BodyCoupling::projected) fmt::print(" (filled, solved in the projection as fluid of density {:.6g} kg/m^3)", body.solid_density);
+      else if (body.coupling == BodyCoupling::strong_shell) fmt::print(" (a shell of boundary particles, strongly coupled)");
       else fmt::print(" (a shell of boundary particles, its force handed over once a step)");
       fmt::print("\n");
     }

@@ -379,7 +379,7 @@ void Simulation<Dim>::declare_output(Output& out) const {
                       probe.reads_force() ? 3u : 1u});
   out.declare_probes(probes);
   out.declare_validation(validation_.declared());
-  if (fluid_->solves_pressure() && bodies_ && bodies_->any_strong()) out.declare_coupling();
+  if (fluid_->solves_pressure() && bodies_ && bodies_->any(BodyCoupling::strong_shell)) out.declare_coupling();
   if (!bodies_) return;
   const auto describe = [](const BodySpec& spec) { return flotsam::describe(spec.shape, Dim); };
   std::vector<std::pair<std::string, std::string>> obstacles;
@@ -391,8 +391,8 @@ void Simulation<Dim>::declare_output(Output& out) const {
     const auto& spec = scene_.bodies[k];
     const std::string shape = describe(spec);
     // a passive solid's inertia is its particles' (per unit particle mass times the particle's mass)
-    const Eigen::Matrix3d inertia = b.passive ? Eigen::Matrix3d(b.particle_inertia * (b.mass / b.particles))
-                                              : Eigen::Matrix3d(b.inertia.asDiagonal());
+    const Eigen::Matrix3d inertia = b.coupling == BodyCoupling::passive_solid ? Eigen::Matrix3d(b.particle_inertia * (b.mass / b.particles))
+                                                                                 : Eigen::Matrix3d(b.inertia.asDiagonal());
     attributes.push_back({b.input.name, shape, name(b.input.coupling), b.mass, b.volume,
                           {inertia(0, 0), inertia(0, 1), inertia(0, 2), inertia(1, 0), inertia(1, 1), inertia(1, 2),
                            inertia(2, 0), inertia(2, 1), inertia(2, 2)},
@@ -621,10 +621,9 @@ void Simulation<Dim>::watch_energy() {
     const auto& body = bodies_->bodies()[worst];
     culprit += fmt::format(", body '{}' the most of the bodies, {:.4g} J", body.input.name, most);
     if (fluid_->solves_pressure())
-      advice = body.passive     ? "coupling: bullet for it, "
-               : body.projected ? "coupling: bullet-shell for it, "
-               : body.strong    ? "coupling: koshizuka-oka or a finer fluid.spacing for it, "
-                                : "coupling: bullet for it, ";
+      advice = body.coupling == BodyCoupling::projected      ? "coupling: bullet-shell for it, "
+               : body.coupling == BodyCoupling::strong_shell ? "coupling: koshizuka-oka or a finer fluid.spacing for it, "
+                                                             : "coupling: bullet for it, ";
   }
   throw std::runtime_error(fmt::format(
       "unstable at step {}, t = {:.6g} s: the water's and bodies' energy grew by {:.3g} % of the {:.4g} J they "

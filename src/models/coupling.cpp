@@ -12,17 +12,18 @@ std::unique_ptr<Coupling<Dim>> make(const RunContext<Dim>& run) {
   return std::make_unique<C>(run);
 }
 
-// Each coupling, with the bodies that take it.
+// Each coupling, with the bodies that take it (bodies/coupling_model.hpp). The explicit shell needs no
+// stage of its own: Bullet's stages hand its wrench over (Simulation::add_body_stages).
 template <int Dim>
 struct Registered {
-  bool (RigidBodies<Dim>::*taken)() const;
+  BodyCoupling taken_by;
   std::unique_ptr<Coupling<Dim>> (*make)(const RunContext<Dim>&);
 };
 template <int Dim>
 const Registered<Dim> couplings[] = {
-    {&RigidBodies<Dim>::any_passive, make<PassiveSolidCoupling<Dim>, Dim>},  // koshizuka-oka
-    {&RigidBodies<Dim>::any_projected, make<ProjectedCoupling<Dim>, Dim>},   // bullet, a free body under ISPH
-    {&RigidBodies<Dim>::any_strong, make<StrongCoupling<Dim>, Dim>},         // bullet-shell, and bullet's other bodies
+    {BodyCoupling::passive_solid, make<PassiveSolidCoupling<Dim>, Dim>},  // koshizuka-oka
+    {BodyCoupling::projected, make<ProjectedCoupling<Dim>, Dim>},         // bullet, a free body under ISPH
+    {BodyCoupling::strong_shell, make<StrongCoupling<Dim>, Dim>},         // bullet-shell, and bullet's other bodies
 };
 }  // namespace
 
@@ -31,7 +32,7 @@ std::vector<std::unique_ptr<Coupling<Dim>>> make_couplings(const RunContext<Dim>
   std::vector<std::unique_ptr<Coupling<Dim>>> out;
   if (!run.bodies) return out;
   for (const auto& c : couplings<Dim>)
-    if ((run.bodies->*c.taken)()) out.push_back(c.make(run));
+    if (run.bodies->any(c.taken_by)) out.push_back(c.make(run));
   return out;
 }
 

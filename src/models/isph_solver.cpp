@@ -120,7 +120,7 @@ template <int Dim>
 void IsphSolver<Dim>::add_pressure_stages() {
   auto& f = f_;
   run_.add_stage("pressure_poisson_assembly",
-                 run_.bodies && run_.bodies->any_passive()
+                 run_.bodies && run_.bodies->any(BodyCoupling::passive_solid)
                      ? "seed 000 eq. (1), one row per interior water and solid particle (variable density) and wetted wall particle"
                      : "seed 000 eq. (1), one row per interior water and wetted wall particle",
                  [this] { f_.pressure_poisson_assembly(run_.clock.dt); });

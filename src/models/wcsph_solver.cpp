@@ -48,7 +48,7 @@ template <int Dim>
 WcsphParameters<Dim> wcsph_parameters(const RunContext<Dim>& run) {
   const Scene& scene = run.scene;
   // the scene's validation says so first, with the file and line
-  if (run.bodies && (run.bodies->any_passive() || run.bodies->any_projected()))
+  if (run.bodies && (run.bodies->any(BodyCoupling::passive_solid) || run.bodies->any(BodyCoupling::projected)))
     throw std::runtime_error("the koshizuka-oka coupling and a body solved in the projection need fluid.model: isph");
   WcsphParameters<Dim> par;
   par.eos = {scene.fluid.density, reference_sound_speed(scene), 7.0};

@@ -77,7 +77,7 @@ double StrongCoupling<Dim>::relax() {
   double largest = 0;
   for (std::size_t b = 0; b < nb; ++b) {
     const auto& body = bodies.bodies()[b];
-    if (!body.strong) continue;
+    if (body.coupling != BodyCoupling::strong_shell) continue;
     const Vec3 a = bodies.implied_acceleration(b), alpha = bodies.implied_angular_acceleration(b);
     const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
     trial_.template segment<3>(6 * b) = body.acceleration;
@@ -114,7 +114,7 @@ void StrongCoupling<Dim>::give_trial() {
   RigidBodies<Dim>& bodies = *run_.bodies;
   for (std::size_t b = 0; b < bodies.bodies().size(); ++b) {
     const auto& body = bodies.bodies()[b];
-    if (!body.strong) continue;
+    if (body.coupling != BodyCoupling::strong_shell) continue;
     const double gyration = std::sqrt(body.inertia.maxCoeff() / body.mass);
     bodies.set_acceleration(b, trial_.template segment<3>(6 * b), trial_.template segment<3>(6 * b + 3) / gyration);
   }
