@@ -10,8 +10,10 @@
 #include "damping_zone.hpp"
 #include "coupling.hpp"
 #include "fluid_solver.hpp"
+#include "health_guards.hpp"
 #include "isph.hpp"
 #include "rigid_bodies.hpp"
+#include "run_record.hpp"
 #include "output.hpp"
 #include "particles.hpp"
 #include "scene.hpp"
@@ -48,16 +50,9 @@ class Simulation {
   int coupling_iterations() const { return coupling_.iterations; }
   const CouplingShortfall& coupling_shortfall() const { return coupling_.shortfall; }
   // water particles that left the tank over its walls' top, and when the first did (-1: none)
-  std::size_t spilled() const { return spilled_; }
-  double first_spill() const { return first_spill_; }
-  // Water found more than a spacing behind a wall's surface (below its top): the most at once, and the first.
-  struct ThroughWalls {
-    std::size_t most = 0;
-    double first_time = 0;
-    std::uint64_t first_particle = 0;
-    std::string first_wall;
-  };
-  const ThroughWalls& through_walls() const { return through_walls_; }
+  std::size_t spilled() const { return guards_->spilled(); }
+  double first_spill() const { return guards_->first_spill(); }
+  const ThroughWalls& through_walls() const { return guards_->through_walls(); }
   // ISPH: water pairs nearer than dx/2 parted (Isph::particle_collisions): how many pair-steps, and
   // when the first was (-1: never).
   std::size_t collisions() const { return collisions_; }
@@ -70,12 +65,12 @@ class Simulation {
   // fraction of the energy they started with above the tank's floor (NaN: not watched, the tank moves);
   // a run whose gain passes the scene's health.energy_gain stops, as one whose bodies' contacts do
   // that much work (RigidBodies::contact_work).
-  double energy_gain() const { return energy_gain_; }
+  double energy_gain() const { return guards_->energy_gain(); }
   // The signal that stopped the run between two steps (stop_request.hpp), 0 if none did.
   int stopped_by() const { return stopped_by_; }
   double wall_time() const { return wall_; }
   double smoothing_length() const { return kernel_.h(); }
-  const std::vector<double>& probe_values() const { return probe_values_; }  // as last sampled
+  const std::vector<double>& probe_values() const { return record_->probe_values(); }  // as last sampled
   // The tank's size as built: the scene's, rounded to whole spacings
   const Vec<Dim>& tank_size() const { return lattice_size_; }
   const Validation<Dim>& validation() const { return validation_; }  // the scene's validation entries
@@ -118,22 +113,14 @@ class Simulation {
   void add_bodies(const Tank<Dim>& tank);  // the bodies' and obstacles' particles and Bullet's world
   void place_moving_walls();
   void set_particle_mass();  // from the lattice sum, so that the resting lattice has density rho0
-  void set_domain(const Tank<Dim>& tank);  // the region a particle may not leave
   void build_fluid();
   RunContext<Dim> run_context();
-  void start_energy_watch(const Tank<Dim>& tank);
-  void index_probes();
   void add_damping_stage();  // the scene's wave-absorbing zones, if any
   void add_tank_stage(std::string name, double position_offset, double rate_offset);  // moving walls, if any
   void add_common_stages();  // health check, probes, statistics and output
   void add_body_stages(const std::string& wrench_what);  // wrench, Bullet, placement
   void add_stage(std::string name, std::string what, std::function<void()> run);
-  void check_health();
-  [[noreturn]] void stop_at_bad_particle(std::ptrdiff_t bad) const;
   double require_step(double stable) const;  // stable, or throws if it is below 1e-9 of time.end
-  void watch_energy();  // check_health's: a closed tank's energy has no source (docs/stability.md)
-  void sample_probes();
-  void record_bodies();
 
   Scene scene_;
   Kernel<Dim> kernel_;
@@ -141,32 +128,17 @@ class Simulation {
   std::unique_ptr<FluidSolver<Dim>> fluid_;
   std::vector<std::unique_ptr<Coupling<Dim>>> couplings_;  // the bodies' couplings, in stage order
   std::unique_ptr<RigidBodies<Dim>> bodies_;
+  std::unique_ptr<HealthGuards<Dim>> guards_;
   std::vector<DampingZone<Dim>> damping_zones_;
   TankMotion<Dim> tank_motion_;  // the tank's prescribed motion, if any
-  std::vector<Vec<Dim>> probe_points_;
-  // force and contact probes: the obstacle's index among the bodies, and the body's (-1: all bodies)
-  std::vector<int> probe_obstacle_, probe_body_;
-  std::vector<double> probe_values_;  // every probe's columns, in order: 1 for a scalar, 3 for a force
   Validation<Dim> validation_;
-  std::vector<std::uint32_t> probe_scratch_;
-  std::vector<Output::BodyRow> body_rows_;
+  std::unique_ptr<RunRecord<Dim>> record_;  // probes and body rows
   Vec<Dim> up_ = Vec<Dim>::Zero();  // against gravity
   Vec<Dim> lattice_size_ = Vec<Dim>::Zero();
-  Vec<Dim> domain_lo_, domain_hi_;
-  // Water thrown over a wall's top leaves the tank: removed (check_health), counted here. NaN: a closed top.
-  double wall_top_ = 0;
-  Vec<Dim> interior_lo_ = Vec<Dim>::Zero(), interior_hi_ = Vec<Dim>::Zero();  // the tank's inner faces
-  std::array<bool, 2 * Dim> walled_{};  // which sides have walls (wall_names order)
-  std::size_t spilled_ = 0;
-  double first_spill_ = -1;
-  ThroughWalls through_walls_;
   std::size_t collisions_ = 0;
   double first_collision_ = -1;
   std::size_t kept_out_ = 0;
   double first_kept_out_ = -1;
-  // the energy watch: the start, the scale of a gain (energy above the floor), the largest gain
-  double energy_start_ = 0, energy_scale_ = 0, energy_gain_ = 0, water_energy_start_ = 0;
-  std::vector<double> body_energy_start_;
   Stages stages_;
   bool measure_energy_ = false;
   Output* output_ = nullptr;
