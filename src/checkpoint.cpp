@@ -103,6 +103,8 @@ void put_scene(StateArchive& a, const Scene& scene) {
   a.put_text("scene/files", scene_files(scene));
 }
 
+std::vector<std::string> changeable_key_paths() { return {std::begin(changeable), std::end(changeable)}; }
+
 std::string changeable_keys() {
   std::string text;
   const std::size_t n = std::size(changeable);

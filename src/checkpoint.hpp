@@ -23,6 +23,7 @@ void put_scene(StateArchive& a, const Scene& scene);
 // (time.end, output.every, output.file, output.checkpoint_every, health.*) may differ.
 std::vector<std::string> scene_changes(const StateArchive& a, const Scene& scene);
 std::string changeable_keys();  // those keys, as a list in words: "time.end, ..., health.*"
+std::vector<std::string> changeable_key_paths();  // the same as scene paths (a section: all below it)
 
 void write_checkpoint(const std::string& path, const StateArchive& a);
 StateArchive read_checkpoint(const std::string& path);  // throws a message naming the file
