@@ -37,7 +37,7 @@ SolveReport ConjugateGradient::solve(const SystemMatrix& A, const std::vector<do
     return std::sqrt(dot(r_, r_, n)) / bnorm;
   };
   double res = true_residual();
-  if (two_level_ && A.version != coarse_version_) {  // a strong coupling solves one matrix several times
+  if (two_level_ && A.version != coarse_version_) {  // repeated solves of one step reuse one matrix
     coarse_ok_ = coarse_.setup(A);
     coarse_version_ = A.version;
   }

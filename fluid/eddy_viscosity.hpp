@@ -19,7 +19,7 @@
 
 namespace flotsam {
 
-// Fills nu_t (m^2/s) for every particle (0 for walls and bodies) and returns its largest value.
+// Fills nu_t (m^2/s) for every particle (0 for walls and owned particles) and returns its largest value.
 template <int Dim>
 double smagorinsky_viscosity(const Particles<Dim>& p, const KernelPairs<Dim>& pairs,
                              const std::vector<Eigen::Matrix<double, Dim, Dim>>& correction, double cs, double dx,

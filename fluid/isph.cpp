@@ -79,13 +79,13 @@ void Isph<Dim>::predictor(double dt) {
   viscous_and_gravity(p_, pairs_, par_.nu, par_.gravity, eddy());
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
   if (par_.boundary_reactions) {
-    // The viscous reaction on each body particle: -sum_i m nu a_ij (u_j - u_i), from the body's side so
+    // The viscous reaction on each boundary particle: -sum_i m nu a_ij (u_j - u_i), from its side so
     // that every particle's sum is written by one thread.
     reaction_.resize(n);
     viscous_reaction_.resize(n);
     reaction_owner_.resize(n);
     const double m = p_.mass;
-    // dynamic: the bodies' particles, the only ones with work here, sit together in the cell order
+    // dynamic: the boundary particles, the only ones with work here, sit together in the cell order
     for_each_neighbourhood(n, [&](std::ptrdiff_t j) {
       viscous_reaction_[j] = Vec<Dim>::Zero();
       if (p_.kind[j] != ParticleKind::boundary) return;
@@ -134,10 +134,10 @@ void Isph<Dim>::pressure_acceleration() {
   // form (P_i + P_j) is not, and pushes the particles below the surface outward with about 2 g.
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
   // Kept apart from the particles' acceleration, which still holds the predictor's (the wall rows of the
-  // pressure system read u^n = u* - dt a from it when a strong coupling solves again).
+  // pressure system read u^n = u* - dt a from it when one step is solved again).
   pressure_acceleration_.resize(n);
   for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
-    if (is_fluid(p_.kind[i]))  // applied in advance(); a solid's particle: over its body's density
+    if (is_fluid(p_.kind[i]))  // applied in advance(); a solid's particle: over its own density
       pressure_acceleration_[i] =
           -pressure_gradient(p_, pairs_, kernel_, correction_[i], i, water_only_[i]) / p_.material_density[i];
   });
@@ -148,8 +148,8 @@ template <int Dim>
 void Isph<Dim>::pressure_reactions() {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p_.size());
   if (par_.boundary_reactions) {
-    // The water's pressure on the body: the symmetric pair form, -m c (P_i + P_j) grad_j W_ji per pair,
-    // whose sum over the body is the discrete surface integral of the pressure (buoyancy included). The
+    // The water's pressure on a boundary: the symmetric pair form, -m c (P_i + P_j) grad_j W_ji per pair,
+    // whose sum over an owner's boundary is the discrete surface integral of the pressure (buoyancy included). The
     // water's own update keeps the corrected difference form, whose split among the neighbours carries no
     // force meaning (it gave a tenth of the buoyancy of a submerged circle), so this pair of forces is not
     // exactly opposite: docs/methods.md.
@@ -178,7 +178,7 @@ void Isph<Dim>::advance(double dt) {
   // owner of inertia M this step, m_c in all, each particle loses s of its relative normal velocity and the
   // owner takes that momentum: s = M / (M + m_c) (an inelastic meeting) where the water outweighs it,
   // s = M / (M + m_c^2 / M) -> 1 where it is much heavier, continuous at m_c = M; fixed ones are
-  // walls, s = 1. With s = 1 light bodies blew up, with the plain share heavy ones gained energy
+  // walls, s = 1. With s = 1 light owners blew up, with the plain share heavy ones gained energy
   // (docs/methods.md, the shell's coupling).
   auto meets_inelastically = [&](std::uint32_t j) {
     return par_.boundary_reactions && p_.kind[j] == ParticleKind::boundary && !std::isinf(par_.owner_inertia[p_.owner[j]]);
@@ -207,8 +207,8 @@ void Isph<Dim>::advance(double dt) {
       });
     });
   }
-  // A solid's particles (kinds solid and rigid) take the projected velocity too (their body then makes it
-  // rigid, or Bullet moves it); being fluid to the projection, they are not walls to the water here.
+  // A solid's particles (kinds solid and rigid) take the projected velocity too (their owner then makes it
+  // rigid, or moves them as it moves); being fluid to the projection, they are not walls to the water here.
   for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
     if (!is_fluid(p_.kind[i])) return;
     p_.velocity[i] += dt * pressure_acceleration_[i];

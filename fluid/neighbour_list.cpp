@@ -132,7 +132,7 @@ void NeighbourList<Dim>::search(const Particles<Dim>& p) {
         }
         if (inside) {
           row *= cells_[0];
-          if (!wall_i) {  // water and bodies pair with everything: the row's cells in one range
+          if (!wall_i) {  // water and owned particles pair with everything: the row's cells in one range
             visit(cell_start_[2 * (row + x0)], cell_start_[2 * (row + x1) + 2]);
           } else {  // [2c, 2c+1): a cell's non-wall particles; [2c+1, 2c+2): its walls, which no wall pairs with
             for (std::int64_t c = row + x0; c <= row + x1; ++c) visit(cell_start_[2 * c], cell_start_[2 * c + 1]);

@@ -50,21 +50,21 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
     double known = 0;                  // sum of a_ij P_j over the Dirichlet (free-surface) neighbours
     double approach_sum = 0, depth_sum = 0;  // wall rows: weighted approach velocity and depth of the water
     double first_sum = 0, first_weight = 0;  // the same approach over the first column of water only
-    bool by_body = false;                    // a body's particle in the wall row's support
+    bool by_boundary = false;                // a boundary particle in the wall row's support
     std::uint32_t c = 0;
     bool dirichlet = false;
     const std::size_t o = static_cast<std::size_t>(row) * A_.stride;
     const Vec<Dim> wall_g = water ? Vec<Dim>::Zero() : Vec<Dim>(gravity - p.acceleration[i]);
     const Vec<Dim> n_w = p.normal[i];
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double F, double lap) {
-      if (!p.pressure_coupled(i, j)) return;  // a rigid particle meets walls and other solids through contacts
+      if (!p.pressure_coupled(i, j)) return;  // a rigid particle meets walls and other owners through its owner's contacts
       const bool water_j = is_fluid(p.kind[j]);
-      by_body = by_body || p.kind[j] == ParticleKind::boundary;
+      by_boundary = by_boundary || p.kind[j] == ParticleKind::boundary;
       if (!water && !water_j) return;  // a wall row averages over water only
       const double a = lap * density_weight(p, i, j, rho0);
       diag += a;
       if (water) {
-        // a body moves the water with it: its particles' velocities take part in the divergence
+        // a boundary moves the water with it: its particles' velocities take part in the divergence
         if (p.kind[j] != ParticleKind::wall) div += divergence_term(p, i, j, xij, F);
       } else {
         b += p.material_density[j] * a * wall_g.dot(xij);
@@ -85,12 +85,12 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
     });
     // Impact: water arriving at the wall loses its mean normal velocity within the step, and water
     // leaving it is held back alike, linear in the mean approach speed (rectified, still water gained
-    // energy). Not for bodies, whose velocity is in the water rows' divergence; containers and obstacles
-    // take it as walls. At the tank's walls the mean is over the first column of water only (over the
-    // whole support, still water sloshed from about 11 s), but where a body's particles are in the
+    // energy). Not for boundaries, whose velocity is in the water rows' divergence; walled owners
+    // (containers, obstacles) take it as walls. At the tank's walls the mean is over the first column of water only (over the
+    // whole support, still water sloshed from about 11 s), but where boundary particles are in the
     // support over the whole of it (docs/methods.md, "One ISPH step", the walls' condition).
     const bool walled = p.kind[i] != ParticleKind::boundary || is_walled_row(p, i);
-    const bool first_only = p.kind[i] == ParticleKind::wall && !by_body;
+    const bool first_only = p.kind[i] == ParticleKind::wall && !by_boundary;
     const double approach = first_only ? (first_weight > 0 ? first_sum / first_weight : 0.0) : approach_sum / diag;
     impact_[row] = !water && diag > 0 && walled ? rho0 * inv_dt * approach * depth_sum : 0.0;
     b += impact_[row];
@@ -120,7 +120,7 @@ void PressurePoisson<Dim>::update_moving_rows(const Particles<Dim>& p, const Ker
       b_[row] = 0.0;
       continue;
     }
-    // as in assemble(): the hydrostatic term with the body's acceleration, and the free-surface neighbours
+    // as in assemble(): the hydrostatic term with the boundary's acceleration, and the free-surface neighbours
     const Vec<Dim> wall_g = gravity - p.acceleration[i];
     double b = 0;
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double, double lap) {

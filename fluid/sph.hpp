@@ -72,11 +72,11 @@ Eigen::Matrix<double, Dim, Dim> correction_of(const Eigen::Matrix<double, Dim, D
 }
 
 // Kernel summation density of the water (and of solids' particles, kinds solid and rigid, which the
-// projection treats as fluid) over all its neighbours (water, walls, bodies), in units of the water's
+// projection treats as fluid) over all its neighbours (water, walls, owned particles), in units of the water's
 // particle mass: a number density. Walls keep the reference density they were given: nothing reads theirs, and they are
 // most of the particles of a tank.
 // With fluid_count, also how many fluid particles (itself included) each one has within the support
-// when it lies between two solids (particles of two bodies, or of a body and the tank's walls); the
+// when it lies between two solids (particles of two owners, or of an owner and the tank's walls); the
 // largest count otherwise. With correction, also the kernel-gradient correction of every particle
 // (correction_of above; the identity for solids) from the same pass over the neighbours. With
 // water_only, whether all its neighbours are water (pressure_gradient's fit is for those alone).
@@ -100,9 +100,9 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
     M m = M::Zero();
     double sum = self, coupled = self;  // coupled: over what a rigid particle meets in the projection
     unsigned fluid = 1;
-    constexpr std::int64_t none = -2;  // solids: a body's index, or -1 for the tank's walls
-    std::int64_t solid = none, owner = none;  // owner: the same, over bodies solved as fluid too
-    bool between = false, in_gap = false, by_fluid_body = false, water = true;
+    constexpr std::int64_t none = -2;  // solids: an owner's index, or -1 for the tank's walls
+    std::int64_t solid = none, owner = none;  // owner: the same, over owners solved as fluid too
+    bool between = false, in_gap = false, by_fluid_solid = false, water = true;
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double W, double F, double) {
       sum += W;
       // a rigid particle's gradient is over what it meets in the projection (pressure_gradient): so is its correction
@@ -111,7 +111,7 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
       if (correction && meets) add_symmetric_outer_product(m, -p.volume * F, xij);
       water = water && p.kind[j] == ParticleKind::water;
       if (p.kind[j] != ParticleKind::water) {
-        by_fluid_body = by_fluid_body || is_solid(p.kind[j]);
+        by_fluid_solid = by_fluid_solid || is_solid(p.kind[j]);
         const std::int64_t id = p.kind[j] == ParticleKind::wall ? -1 : p.owner[j];
         if (owner == none) owner = id;
         else in_gap = in_gap || id != owner;
@@ -124,15 +124,16 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
       if (solid == none) solid = id;
       else between = between || id != solid;
     });
-    // A rigid particle's overlap with walls and other solids is Bullet's contact, not a compression: its
-    // density counts them only up to the reference density, beyond what the water and its own body give.
+    // A rigid particle's overlap with walls and other owners' particles is its owner's contact, not a
+    // compression: its density counts them only up to the reference density, beyond what the water and
+    // its own owner's particles give.
     if (p.kind[i] == ParticleKind::rigid) sum = std::min(sum, std::max(1.0 / p.volume, coupled));
-    // Water with two solids in its support, one of them a body solved as fluid, is in the gap between
+    // Water with two solids in its support, one of them solved as fluid, is in the gap between
     // them: what its sum gains as they close in is their contact's, not a compression of the water, so
     // its density is at most the reference (its divergence still drives it out of the gap). Else the
-    // density term stores the squeeze as a spring that throws a landing body back. (Between walls and
+    // density term stores the squeeze as a spring that throws a landing solid back. (Between walls and
     // shells, water with no room is the surface's: mark_free_surface.)
-    if (in_gap && by_fluid_body && p.kind[i] == ParticleKind::water) sum = std::min(sum, 1.0 / p.volume);
+    if (in_gap && by_fluid_solid && p.kind[i] == ParticleKind::water) sum = std::min(sum, 1.0 / p.volume);
     p.density[i] = p.mass * sum;
     if (correction) {
       mirror_lower(m);
@@ -172,8 +173,8 @@ int trapped_water_count(const Kernel<Dim>& k, double dx) {
 // Free surface: a water particle whose summation density falls below beta * rho0 is missing part of
 // its kernel support, so it lies on the surface (or is spray); its pressure is set to 0 there.
 // With fluid_count: so is water trapped between two solids that leave it no room, with fewer fluid
-// particles about it than `trapped` (a particle or two squeezed into a gap between a body and a wall
-// or another body; water by one wall or in a corner of the tank has more). Walled in, it has the bulk's density, and the pressure that would keep it incompressible as
+// particles about it than `trapped` (a particle or two squeezed into a gap between a solid and a wall
+// or another solid; water by one wall or in a corner of the tank has more). Walled in, it has the bulk's density, and the pressure that would keep it incompressible as
 // the gap closed reached 6e8 Pa in the 2D flood and pushed two boxes apart with 1e6 N.
 template <int Dim>
 void mark_free_surface(Particles<Dim>& p, double rho0, double beta,
@@ -197,7 +198,7 @@ inline double pair_viscosity(const Particles<Dim>& p, double nu, const std::vect
   return nu + (wi && wj ? 0.5 * ((*nu_t)[i] + (*nu_t)[j]) : wi ? (*nu_t)[i] : wj ? (*nu_t)[j] : 0.0);
 }
 
-// A passive solid's particle (fluid of its body's density rho_s) takes the same viscous force from its
+// A solid's particle (fluid of its own density rho_s) takes the same viscous force from its
 // neighbours as water would, so its acceleration is rho0 / rho_s of the water's: the pair's forces are
 // then exactly opposite, whatever the two densities.
 template <int Dim>
@@ -254,7 +255,7 @@ inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const KernelPairs<Dim
   m(0, 0) = w0;
   V1 rhs = V1::Zero();
   rhs[0] = w0 * Pi;
-  // a free-surface particle keeps its Dirichlet value, one by a wall or a body its P_i: no fit to gather
+  // a free-surface particle keeps its Dirichlet value, one by a wall or an owned particle its P_i: no fit to gather
   const bool fit = water_only && !p.free_surface[i];
   const bool rigid = p.kind[i] == ParticleKind::rigid;  // what it does not meet counts as at its own pressure
   for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double w, double F, double) {

@@ -45,7 +45,7 @@ class StateArchive {
     for (std::size_t i = 0; i < v.size(); ++i) out[i] = static_cast<std::int64_t>(v[i]);
     put_integers(name, std::move(out));
   }
-  // raw bytes of trivially copyable records (Bullet's contact points), 8 bytes to an integer
+  // raw bytes of trivially copyable records (a library's, such as contact points), 8 bytes to an integer
   void put_bytes(const std::string& name, const void* data, std::size_t bytes) {
     Integers out((bytes + 7) / 8, 0);
     if (bytes > 0) std::memcpy(out.data(), data, bytes);  // none: data may be null
