@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     for (int y = 0; y < m; ++y)
       for (int x = 0; x < m; ++x) {
         const auto i = static_cast<std::size_t>(index[(static_cast<std::size_t>(z) * m + y) * m + x]);
-        const std::size_t o = i * A.stride;
+        const std::size_t o = A.start[i];
         std::uint32_t k = 0;
         double d = 1e-3;  // a little diagonal dominance, as the free surface gives
         for (int dz = -reach; dz <= reach; ++dz)

@@ -15,6 +15,12 @@ struct CholmodSolver::Impl {
 CholmodSolver::CholmodSolver() : impl_(std::make_unique<Impl>()) {}
 CholmodSolver::~CholmodSolver() = default;
 
+std::size_t CholmodSolver::bytes() const {
+  const auto& M = impl_->matrix;
+  return held_bytes(impl_->triplets) + static_cast<std::size_t>(M.nonZeros()) * (sizeof(double) + sizeof(int)) +
+         static_cast<std::size_t>(M.outerSize() + 1) * sizeof(int);
+}
+
 SolveReport CholmodSolver::solve(const SystemMatrix& A, const std::vector<double>& b,
                                  std::vector<double>& x) {
   const std::size_t n = A.rows;
@@ -22,7 +28,7 @@ SolveReport CholmodSolver::solve(const SystemMatrix& A, const std::vector<double
   t.clear();
   for (std::size_t i = 0; i < n; ++i) {
     t.emplace_back(i, i, A.diagonal[i]);
-    const std::size_t o = i * A.stride;
+    const std::size_t o = A.start[i];
     for (std::uint32_t k = 0; k < A.count[i]; ++k)
       if (A.column[o + k] > i) t.emplace_back(A.column[o + k], i, A.value[o + k]);  // lower part
   }

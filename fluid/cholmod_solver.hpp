@@ -13,6 +13,7 @@ class CholmodSolver final : public PressureSolver {
   ~CholmodSolver() override;
   SolveReport solve(const SystemMatrix& A, const std::vector<double>& b,
                     std::vector<double>& x) override;
+  std::size_t bytes() const override;  // its copy of A (CHOLMOD's factor not counted)
 
  private:
   struct Impl;

@@ -22,6 +22,13 @@ struct CoarseCholesky::Impl {
 CoarseCholesky::CoarseCholesky() : impl_(std::make_unique<Impl>()) {}
 CoarseCholesky::~CoarseCholesky() = default;
 
+std::size_t CoarseCholesky::bytes() const {
+  std::size_t s = held_bytes(first_column_, row_start_, value_start_, row_, permutation_, value_, inverse_diagonal_, y_);
+  if (const cholmod_factor* L = impl_->factor)  // supernodal: values, row patterns and the per-supernode arrays
+    s += L->xsize * sizeof(double) + L->ssize * sizeof(int) + (4 * L->nsuper + 3 * L->n) * sizeof(int);
+  return s;
+}
+
 bool CoarseCholesky::factorise(int n, const std::vector<int>& column_start, const std::vector<int>& row,
                                const std::vector<double>& value) {
   auto& im = *impl_;

@@ -10,6 +10,8 @@
 #include <memory>
 #include <vector>
 
+#include "memory.hpp"
+
 namespace flotsam {
 
 class CoarseCholesky {
@@ -26,6 +28,7 @@ class CoarseCholesky {
   // x = A_c^-1 b (x may alias b)
   void solve(const std::vector<double>& b, std::vector<double>& x) const;
   std::size_t factor_entries() const { return value_.size(); }
+  std::size_t bytes() const;  // CHOLMOD's factor and our single-precision copy of it
 
  private:
   struct Impl;  // CHOLMOD's workspace and factor

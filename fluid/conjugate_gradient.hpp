@@ -16,6 +16,7 @@ class ConjugateGradient final : public PressureSolver {
       : tolerance_(tolerance), max_iterations_(max_iterations), two_level_(two_level), coarse_(additive) {}
   SolveReport solve(const SystemMatrix& A, const std::vector<double>& b,
                     std::vector<double>& x) override;
+  std::size_t bytes() const override { return held_bytes(r_, z_, p_, q_) + product_.bytes() + coarse_.bytes(); }
 
  private:
   double tolerance_;

@@ -236,6 +236,18 @@ void Isph<Dim>::advance(double dt) {
   });
 }
 
+template <int Dim>
+MemoryReport Isph<Dim>::memory() const {
+  return {{"particles", p_.bytes()},
+          {"neighbour list", neighbours_.bytes()},
+          {"kernel pairs", pairs_.bytes()},
+          {"pressure system", ppe_.bytes()},
+          {"pressure solver", solver_->bytes()},
+          {"per-particle terms", held_bytes(fluid_count_, correction_, water_only_, reaction_, viscous_reaction_,
+                                            pressure_acceleration_, reaction_owner_, contacts_, nu_t_) +
+                                     shifting_.bytes() + collisions_.bytes()}};
+}
+
 template class Isph<2>;
 template class Isph<3>;
 

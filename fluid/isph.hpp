@@ -81,6 +81,8 @@ class Isph {
   std::size_t solves() const { return solves_; }
   std::size_t coarse_fallbacks() const { return coarse_fallbacks_; }  // solves that ran with Jacobi instead
   const PressurePoisson<Dim>& pressure_poisson() const { return ppe_; }
+  // The bytes each part of the model holds, the particles first (docs/performance.md, "Where the bytes go").
+  MemoryReport memory() const;
   const NeighbourList<Dim>& neighbours() const { return neighbours_; }
   const Kernel<Dim>& kernel() const { return kernel_; }
   const IsphParameters<Dim>& parameters() const { return par_; }

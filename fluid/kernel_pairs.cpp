@@ -13,13 +13,14 @@ void KernelPairs<Dim>::build(const Particles<Dim>& p, const NeighbourList<Dim>& 
   start_.resize(n + 1);
   count_.resize(n);
   capacity_ = nl.capacity();
-  // room for every candidate: one pass, no counting first (the skin's candidates are a quarter in 3D)
+  // room for every candidate: one pass, no counting first (with the skin of 0.1 h, 86 % of them are pairs in 3D)
   start_[0] = 0;
   for (std::size_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + nl.of(i).size();
   const std::size_t room = start_[n];
   if (j_.size() < room) {  // grows rarely, with headroom: the wetted walls' lists grow step by step
-    const std::size_t grown = room + room / 4;
-    j_.resize(grown), W_.resize(grown), F_.resize(grown), lap_.resize(grown);
+    const std::size_t grown = room + room / 8;
+    for (auto* v : {&W_, &F_, &lap_}) *v = std::vector<double>(), v->resize(grown);
+    j_ = std::vector<std::uint32_t>(), j_.resize(grown);
   }
   const double s2 = nl.support() * nl.support();
   const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);

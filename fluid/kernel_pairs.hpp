@@ -26,6 +26,7 @@ class KernelPairs {
   double W(std::size_t c) const { return W_[c]; }
   double F(std::size_t c) const { return F_[c]; }
   double laplacian(std::size_t c) const { return lap_[c]; }  // laplacian_weight(k, V, r) of sph.hpp
+  std::size_t bytes() const { return held_bytes(start_, count_, j_, W_, F_, lap_); }
 
  private:
   std::size_t capacity_ = 0;

@@ -95,59 +95,85 @@ void NeighbourList<Dim>::sort_by_cell(Particles<Dim>& p) {
 }
 
 template <int Dim>
-void NeighbourList<Dim>::search(const Particles<Dim>& p) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  const double cell = cell_size(), r2max = radius() * radius();
+template <class Visit>
+std::uint32_t NeighbourList<Dim>::for_each_candidate(const Particles<Dim>& p, std::ptrdiff_t i, Visit&& f) const {
   using Cell = Eigen::Matrix<std::int64_t, Dim, 1>;
+  const double cell = cell_size(), r2max = radius() * radius();
+  const V& xi = p.position[i];
+  const bool wall_i = p.kind[i] == ParticleKind::wall;
+  Cell ci;
+  for (int d = 0; d < Dim; ++d) ci[d] = static_cast<std::int64_t>((xi[d] - origin_[d]) / cell);
+  std::uint32_t k = 0;
+  auto visit = [&](std::uint32_t begin, std::uint32_t end) {
+    for (std::uint32_t j = begin; j < end; ++j) {
+      if (static_cast<std::ptrdiff_t>(j) == i) continue;
+      if ((p.position[j] - xi).squaredNorm() < r2max) f(k++, j);
+    }
+  };
+  // Cells of half the radius: the rows of 5 cells along x (consecutive in memory) at the 5^(Dim-1)
+  // offsets across it; 58 % of the volume the 27 cells of a full radius hold in 3D.
+  const std::int64_t x0 = std::max<std::int64_t>(ci[0] - reach, 0), x1 = std::min<std::int64_t>(ci[0] + reach, cells_[0] - 1);
+  Cell o = Cell::Constant(-reach);
   for (;;) {
-    neighbours_.resize(static_cast<std::size_t>(n) * capacity_);
-    count_.resize(n);
-    const std::size_t most = max_over_neighbourhoods(n, [&](std::ptrdiff_t i) {
-      const V& xi = p.position[i];
-      const bool wall_i = p.kind[i] == ParticleKind::wall;
-      Cell ci;
-      for (int d = 0; d < Dim; ++d) ci[d] = static_cast<std::int64_t>((xi[d] - origin_[d]) / cell);
-      std::size_t k = 0;
-      std::uint32_t* out = neighbours_.data() + i * capacity_;
-      auto visit = [&](std::uint32_t begin, std::uint32_t end) {
-        for (std::uint32_t j = begin; j < end; ++j) {
-          if (static_cast<std::ptrdiff_t>(j) == i) continue;
-          if ((p.position[j] - xi).squaredNorm() < r2max) {
-            if (k < capacity_) out[k] = j;
-            ++k;
-          }
-        }
-      };
-      // Cells of half the radius: the rows of 5 cells along x (consecutive in memory) at the 5^(Dim-1)
-      // offsets across it; 58 % of the volume the 27 cells of a full radius hold in 3D.
-      const std::int64_t x0 = std::max<std::int64_t>(ci[0] - reach, 0), x1 = std::min<std::int64_t>(ci[0] + reach, cells_[0] - 1);
-      Cell o = Cell::Constant(-reach);
-      for (;;) {
-        bool inside = true;
-        std::int64_t row = 0;  // the cell index of (0, ci[1] + o[1], ...)
-        for (int d = Dim - 1; d >= 1; --d) {
-          const std::int64_t cd = ci[d] + o[d];
-          inside = inside && cd >= 0 && cd < cells_[d];
-          row = row * cells_[d] + cd;
-        }
-        if (inside) {
-          row *= cells_[0];
-          if (!wall_i) {  // water and owned particles pair with everything: the row's cells in one range
-            visit(cell_start_[2 * (row + x0)], cell_start_[2 * (row + x1) + 2]);
-          } else {  // [2c, 2c+1): a cell's non-wall particles; [2c+1, 2c+2): its walls, which no wall pairs with
-            for (std::int64_t c = row + x0; c <= row + x1; ++c) visit(cell_start_[2 * c], cell_start_[2 * c + 1]);
-          }
-        }
-        int d = 1;
-        while (d < Dim && ++o[d] > reach) o[d++] = -reach;
-        if (d == Dim) break;
+    bool inside = true;
+    std::int64_t row = 0;  // the cell index of (0, ci[1] + o[1], ...)
+    for (int d = Dim - 1; d >= 1; --d) {
+      const std::int64_t cd = ci[d] + o[d];
+      inside = inside && cd >= 0 && cd < cells_[d];
+      row = row * cells_[d] + cd;
+    }
+    if (inside) {
+      row *= cells_[0];
+      if (!wall_i) {  // water and owned particles pair with everything: the row's cells in one range
+        visit(cell_start_[2 * (row + x0)], cell_start_[2 * (row + x1) + 2]);
+      } else {  // [2c, 2c+1): a cell's non-wall particles; [2c+1, 2c+2): its walls, which no wall pairs with
+        for (std::int64_t c = row + x0; c <= row + x1; ++c) visit(cell_start_[2 * c], cell_start_[2 * c + 1]);
       }
-      count_[i] = static_cast<std::uint32_t>(std::min(k, capacity_));
-      return k;
-    });
-    if (most <= capacity_) return;
-    capacity_ = most + most / 4 + 1;  // rare: grows once, then the buffers are reused
+    }
+    int d = 1;
+    while (d < Dim && ++o[d] > reach) o[d++] = -reach;
+    if (d == Dim) return k;
   }
+}
+
+template <int Dim>
+void NeighbourList<Dim>::search(const Particles<Dim>& p) {
+  // A block of particles at a time, each block's candidates packed in its own buffer (a fixed stride per
+  // particle held room for the most crowded one at every particle, the dry walls' too; a count first
+  // doubled the search). A block's buffer has the room one build needed and an eighth more; a block that
+  // outgrows it (the first build, water reaching dry walls) is given room and searched again, one that
+  // needs less than two thirds of it (the sort moves particles between blocks) is given less.
+  const std::size_t n = p.size(), blocks = (n + block - 1) / block;
+  count_.resize(n);
+  offset_.resize(n);
+  blocks_.resize(blocks);
+  used_.resize(blocks);
+  auto fill = [&](std::ptrdiff_t b) -> std::size_t {
+    std::vector<std::uint32_t>& list = blocks_[b];
+    std::size_t used = 0, most = 0;
+    for (std::size_t i = b * block, e = std::min(n, i + block); i < e; ++i) {
+      offset_[i] = static_cast<std::uint32_t>(used);
+      count_[i] = for_each_candidate(p, static_cast<std::ptrdiff_t>(i), [&](std::uint32_t k, std::uint32_t j) {
+        if (used + k < list.size()) list[used + k] = j;
+      });
+      used += count_[i];
+      most = std::max<std::size_t>(most, count_[i]);
+    }
+    used_[b] = used;
+    return most;
+  };
+  capacity_ = max_over_blocks(static_cast<std::ptrdiff_t>(blocks), fill);
+  outgrown_.clear();
+  for (std::size_t b = 0; b < blocks; ++b) {
+    const std::size_t used = used_[b], room = blocks_[b].size();
+    if (used > room) outgrown_.push_back(static_cast<std::uint32_t>(b));
+    if (used > room || 3 * used < 2 * room) {
+      std::vector<std::uint32_t> resized(used + used / 8);
+      if (used <= room) std::copy_n(blocks_[b].begin(), used, resized.begin());
+      blocks_[b].swap(resized);
+    }
+  }
+  max_over_blocks(static_cast<std::ptrdiff_t>(outgrown_.size()), [&](std::ptrdiff_t k) { return fill(outgrown_[k]); });
 }
 
 template class NeighbourList<2>;

@@ -8,6 +8,7 @@
 #include <span>
 #include <vector>
 
+#include "memory.hpp"
 #include "particles.hpp"
 
 namespace flotsam {
@@ -29,16 +30,24 @@ class NeighbourList {
 
   // Candidates within support + skin of particle i (i itself excluded); callers test the distance.
   std::span<const std::uint32_t> of(std::size_t i) const {
-    return {neighbours_.data() + i * capacity_, count_[i]};
+    return {blocks_[i / block].data() + offset_[i], count_[i]};
   }
   double support() const { return support_; }
-  std::size_t capacity() const { return capacity_; }
+  std::size_t capacity() const { return capacity_; }  // no particle has more candidates
   double radius() const { return support_ + skin_; }
   std::size_t rebuilds() const { return rebuilds_; }
+  std::size_t bytes() const {
+    std::size_t s = held_bytes(cell_of_, cell_start_, order_, blocks_, offset_, count_, used_, outgrown_, position_at_build_);
+    for (const auto& b : blocks_) s += held_bytes(b);
+    return s;
+  }
 
  private:
   void sort_by_cell(Particles<Dim>& p);
   void search(const Particles<Dim>& p);
+  // Calls f(k, j) for the k-th candidate j of particle i, in the cells' order; returns their count.
+  template <class Visit>
+  std::uint32_t for_each_candidate(const Particles<Dim>& p, std::ptrdiff_t i, Visit&& f) const;
 
   // cells of half the search radius: a neighbour is at most `reach` cells away along each axis
   static constexpr std::int64_t reach = 2;
@@ -49,9 +58,14 @@ class NeighbourList {
   V origin_ = V::Zero();
   Eigen::Matrix<std::int64_t, Dim, 1> cells_ = Eigen::Matrix<std::int64_t, Dim, 1>::Ones();
   std::vector<std::uint32_t> cell_of_, cell_start_, order_;
-  // list: a fixed stride per particle, so the search runs in parallel without merging
-  std::size_t capacity_ = 64;
-  std::vector<std::uint32_t> neighbours_, count_;
+  // list: blocks of `block` consecutive particles, each with its candidates packed in one buffer; per
+  // particle, where its own start in its block's buffer, and how many
+  static constexpr std::size_t block = 512;
+  std::size_t capacity_ = 0;
+  std::vector<std::vector<std::uint32_t>> blocks_;
+  std::vector<std::uint32_t> offset_, count_;
+  std::vector<std::size_t> used_;        // per block: the candidates it holds
+  std::vector<std::uint32_t> outgrown_;  // the blocks that lacked room
   std::vector<V> position_at_build_;
 };
 

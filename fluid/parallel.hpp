@@ -82,6 +82,15 @@ std::size_t max_over_neighbourhoods(std::ptrdiff_t n, F&& f) {
   return m;
 }
 
+// The largest of f(b) (a size) over b in [0, n), each b a block of particles, one at a time per thread.
+template <class F>
+std::size_t max_over_blocks(std::ptrdiff_t n, F&& f) {
+  std::size_t m = 0;
+#pragma omp parallel for schedule(dynamic, 1) reduction(max : m)
+  for (std::ptrdiff_t b = 0; b < n; ++b) m = std::max(m, f(b));
+  return m;
+}
+
 // The sum of f(i) (a count) over i in [0, n), the work varying from one to the next.
 template <class F>
 std::size_t count_over_neighbourhoods(std::ptrdiff_t n, F&& f) {

@@ -23,6 +23,7 @@ class ParticleCollisions {
   // energy only lost). Returns the number of pairs.
   std::size_t apply(Particles<Dim>& p, const NeighbourList<Dim>& nl, const std::vector<std::uint16_t>& fluid_count,
                     int trapped, double distance);
+  std::size_t bytes() const { return held_bytes(move_, kick_); }
 
  private:
   std::vector<Vec<Dim>> move_, kick_;  // per particle: position and velocity increments

@@ -26,6 +26,7 @@ class ParticleShifting {
   explicit ParticleShifting(ShiftingParameters par = {}) : par_(par) {}
   // Uses the free-surface flags of the last step; dt is the last step's time step.
   void apply(Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k, double dt, double dx);
+  std::size_t bytes() const { return held_bytes(shift_, near_surface_); }
 
  private:
   ShiftingParameters par_;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "memory.hpp"
 #include "state_archive.hpp"
 #include "parallel.hpp"
 #include "vec.hpp"
@@ -101,6 +102,13 @@ struct Particles {
                           material_density.size(), free_surface.size(), kind.size(), id.size(), owner.size(),
                           local.size(), local_normal.size()})
       if (m != n) throw std::runtime_error("checkpoint: the particles' fields are of different lengths");
+  }
+
+  // The fields and the reordering's scratch, in bytes.
+  std::size_t bytes() const {
+    return held_bytes(position, velocity, acceleration, normal, pressure, density, material_density, free_surface, kind,
+                      id, owner, local, local_normal) +
+           held_bytes(scratch_vec_, scratch_double_, scratch_u8_, scratch_kind_, scratch_u32_, scratch_i32_);
   }
 
   std::size_t count(ParticleKind k) const {

@@ -32,7 +32,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
       particle_of_.push_back(static_cast<std::uint32_t>(i));
     }
   const std::size_t rows = particle_of_.size();
-  A_.resize(rows, pairs.capacity());
+  A_.resize(rows, [&](std::size_t row) { return pairs.end(particle_of_[row]) - pairs.begin(particle_of_[row]); });
   ++A_.version;
   b_.resize(rows);
   x_.resize(rows);
@@ -53,7 +53,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
     bool by_boundary = false;                // a boundary particle in the wall row's support
     std::uint32_t c = 0;
     bool dirichlet = false;
-    const std::size_t o = static_cast<std::size_t>(row) * A_.stride;
+    const std::size_t o = A_.start[row];
     const Vec<Dim> wall_g = water ? Vec<Dim>::Zero() : Vec<Dim>(gravity - p.acceleration[i]);
     const Vec<Dim> n_w = p.normal[i];
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double F, double lap) {
@@ -159,7 +159,7 @@ void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p) {
   // The pattern is symmetric: each coupling once, from its lower row.
 #pragma omp parallel for schedule(dynamic, 1024)
   for (std::ptrdiff_t r = 0; r < rows; ++r) {
-    const std::size_t o = static_cast<std::size_t>(r) * A_.stride;
+    const std::size_t o = A_.start[r];
     for (std::uint32_t c = 0; c < A_.count[r]; ++c) {
       if (A_.column[o + c] < static_cast<std::uint32_t>(r)) continue;
       std::uint32_t a = static_cast<std::uint32_t>(r), b = A_.column[o + c];
@@ -203,7 +203,7 @@ void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p) {
       b_[r] = 0.0;
       continue;
     }
-    const std::size_t o = static_cast<std::size_t>(r) * A_.stride;
+    const std::size_t o = A_.start[r];
     for (std::uint32_t c = 0; c < A_.count[r]; ++c)
       if (pin_[A_.column[o + c]]) A_.value[o + c] = 0.0;
   }
@@ -245,7 +245,7 @@ SolveReport PressurePoisson<Dim>::solve(PressureSolver& solver, Particles<Dim>& 
       p.pressure[i] = 0.0;
       continue;
     }
-    const std::size_t o = static_cast<std::size_t>(row) * A_.stride;
+    const std::size_t o = A_.start[row];
     double s = b_[row];
     for (std::uint32_t c = 0; c < A_.count[row]; ++c) s -= A_.value[o + c] * p.pressure[particle_of_[A_.column[o + c]]];
     p.pressure[i] = s / A_.diagonal[row];

@@ -61,6 +61,10 @@ class PressurePoisson {
   const SystemMatrix& matrix() const { return A_; }
   std::size_t rows() const { return A_.rows; }
   std::size_t pinned() const { return pinned_; }  // components pinned in the last assembly
+  std::size_t bytes() const {
+    return A_.bytes() + held_bytes(b_, x_, row_of_, particle_of_, touches_dirichlet_, parent_, component_state_, pin_,
+                                   surface_pressure_, walled_, impact_);
+  }
 
  private:
   void pin_floating_components(const Particles<Dim>& p);

@@ -16,7 +16,7 @@ void SymmetricProduct::update(const SystemMatrix& A) {
   // entries above the diagonal per row, then their offsets
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const std::size_t o = static_cast<std::size_t>(i) * A.stride;
+    const std::size_t o = A.start[i];
     std::uint32_t c = 0;
     for (std::uint32_t k = 0; k < A.count[i]; ++k)
       c += A.column[o + k] > static_cast<std::uint32_t>(i) && A.value[o + k] != 0.0;
@@ -28,7 +28,7 @@ void SymmetricProduct::update(const SystemMatrix& A) {
   value_.resize(start_[rows_]);
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
-    const std::size_t o = static_cast<std::size_t>(i) * A.stride;
+    const std::size_t o = A.start[i];
     double d = A.diagonal[i];
     std::uint32_t e = start_[i];
     for (std::uint32_t k = 0; k < A.count[i]; ++k) {

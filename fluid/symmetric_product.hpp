@@ -1,6 +1,6 @@
 // The product with the pressure matrix, y = A x, from a compact copy of A: its strict upper triangle
 // only (A is symmetric), in single precision, rows packed (CSR). The product is bound by memory: the
-// ELLPACK matrix moves 12 bytes per entry, this copy 4 (half the entries at 8 bytes), which is what
+// full matrix moves 12 bytes per entry, this copy 4 (half the entries at 8 bytes), which is what
 // the conjugate gradients spend most of their time on (docs/performance.md).
 // The diagonal stays in double and takes up what rounding the off-diagonal entries to float took off
 // each row's sum, so that A applied to a constant, or to a hydrostatic pressure of 5 kPa, stays exact
@@ -24,6 +24,11 @@ class SymmetricProduct {
   // y = A x; x and y sized A.rows at least, distinct. Returns x . y (CG's p . A p, in the same pass).
   double multiply(const std::vector<double>& x, std::vector<double>& y) const;
   std::size_t rows() const { return rows_; }
+  std::size_t bytes() const {
+    std::size_t s = held_bytes(diagonal_, start_, column_, value_, first_, reach_);
+    for (const auto& v : scatter_) s += held_bytes(v);
+    return s;
+  }
 
  private:
   std::uint64_t version_ = ~std::uint64_t{0};

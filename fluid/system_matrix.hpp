@@ -1,9 +1,14 @@
 // Sparse symmetric matrix of the pressure system: the diagonal apart (for the Jacobi preconditioner)
-// and the off-diagonal entries in a fixed stride per row (ELLPACK), so that rows are assembled in
-// parallel, one row per particle, without a prefix sum, and reused step after step without allocation.
+// and the off-diagonal entries of row i from start[i], with room for as many as the caller gives it
+// (a particle's kernel pairs), so that rows are assembled in parallel, one row per particle, and the
+// buffers are reused step after step without allocation. (A fixed stride per row, the most crowded
+// row's, held twice the entries the rows have: docs/performance.md.)
 #pragma once
+#include <concepts>
 #include <cstdint>
 #include <vector>
+
+#include "memory.hpp"
 
 namespace flotsam {
 
@@ -13,24 +18,34 @@ inline constexpr std::ptrdiff_t parallel_rows = 20000;
 
 struct SystemMatrix {
   std::size_t rows = 0;
-  std::size_t stride = 0;
   std::vector<double> diagonal;
+  std::vector<std::size_t> start;    // rows + 1: where each row's room begins in column and value
   std::vector<std::uint32_t> count;  // off-diagonal entries of each row
   std::vector<std::uint32_t> column;
   std::vector<double> value;
   std::uint64_t version = 0;  // changed by every assembly: solvers keep what they derived from one version
 
-  void resize(std::size_t n, std::size_t row_stride) {
+  // n rows, row i with room for room(i) off-diagonal entries.
+  template <std::invocable<std::size_t> Room>
+  void resize(std::size_t n, Room&& room) {
     rows = n;
-    stride = row_stride;
     diagonal.resize(n);
     count.resize(n);
-    if (column.size() < n * stride) {  // with headroom: the wetted walls add rows step after step
-      const std::size_t capacity = n * stride + n * stride / 4;
-      column = std::vector<std::uint32_t>(capacity);  // not resize(): the old entries need no copy
-      value = std::vector<double>(capacity);
+    start.resize(n + 1);
+    start[0] = 0;
+    for (std::size_t i = 0; i < n; ++i) start[i + 1] = start[i] + room(i);
+    if (column.size() < start[n]) {  // with headroom: the wetted walls add rows step after step
+      const std::size_t capacity = start[n] + start[n] / 8;
+      column = std::vector<std::uint32_t>();  // freed first: the old entries need no copy
+      value = std::vector<double>();
+      column.resize(capacity), value.resize(capacity);
     }
   }
+  void resize(std::size_t n, std::size_t row_room) {  // the same room in every row
+    resize(n, [=](std::size_t) { return row_room; });
+  }
+
+  std::size_t bytes() const { return held_bytes(diagonal, start, count, column, value); }
 
   std::size_t nonzeros() const {
     std::size_t s = rows;
@@ -44,7 +59,7 @@ struct SystemMatrix {
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
     for (std::ptrdiff_t i = 0; i < n; ++i) {
       double s = diagonal[i] * x[i];
-      const std::size_t o = static_cast<std::size_t>(i) * stride;
+      const std::size_t o = start[i];
       for (std::uint32_t k = 0; k < count[i]; ++k) s += value[o + k] * x[column[o + k]];
       y[i] = s;
     }
@@ -64,6 +79,7 @@ class PressureSolver {
   virtual ~PressureSolver() = default;
   virtual SolveReport solve(const SystemMatrix& A, const std::vector<double>& b,
                             std::vector<double>& x) = 0;
+  virtual std::size_t bytes() const = 0;  // what it keeps between solves (its copies of A, its factors)
 };
 
 }  // namespace flotsam

@@ -42,6 +42,16 @@ struct TwoLevelPreconditioner::Impl {
 TwoLevelPreconditioner::TwoLevelPreconditioner(bool additive) : impl_(std::make_unique<Impl>()), additive_(additive) {}
 TwoLevelPreconditioner::~TwoLevelPreconditioner() = default;
 
+std::size_t TwoLevelPreconditioner::bytes() const {
+  const Impl& im = *impl_;
+  std::size_t s = held_bytes(aggregate_, joined_, block_seeds_, member_start_, member_, ap_start_, ap_count_, ap_aggregate_, ap_value_, t_) +
+                  held_bytes(im.scratch, im.cursor, im.column_count, im.offset, im.column_start, im.row, im.value, im.rc,
+                             im.ec, im.diagonal) +
+                  im.cholesky.bytes();
+  for (const auto& t : im.scratch) s += held_bytes(t.entries, t.touched, t.slot, t.lumped);
+  return s;
+}
+
 bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
   const std::size_t n = A.rows;
   aggregate_.assign(n, -1);
@@ -57,7 +67,7 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
     std::int32_t next = 0;
     for (std::size_t i = lo; i < hi; ++i) {
       if (aggregate_[i] >= 0) continue;
-      const std::size_t o = i * A.stride;
+      const std::size_t o = A.start[i];
       double strongest = 0;
       for (std::uint32_t k = 0; k < A.count[i]; ++k) strongest = std::max(strongest, -A.value[o + k]);
       const double strong = strong_coupling * strongest;
@@ -90,7 +100,7 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
   // aggregates, whose couplings fell under the coarse matrix's dropping threshold: a row with a zero row
   // sum, and 24 of the 3D flood's first 223 solves found the coarse matrix not positive definite.)
   auto strongest_aggregate = [&](std::size_t i) {
-    const std::size_t o = i * A.stride;
+    const std::size_t o = A.start[i];
     double strongest = 0;
     std::int32_t best = -1;
     for (std::uint32_t k = 0; k < A.count[i]; ++k) {
@@ -132,21 +142,44 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
 }
 
 void TwoLevelPreconditioner::build_ap(const SystemMatrix& A) {
-  // A P: row i's entries summed per aggregate (a row touches a few aggregates), one slot per entry of
-  // A's row at most, filled in parallel
+  // A P: row i's entries summed per aggregate (a row touches a few aggregates, against some 70 entries
+  // of A's in 3D), packed: the aggregates each row touches counted first, then their sums filled in
+  // parallel, in A's order
   const std::size_t n = A.rows;
-  ap_stride_ = A.stride + 1;
-  ap_count_.resize(n);
-  if (ap_aggregate_.size() < n * ap_stride_) {
-    ap_aggregate_.resize(n * ap_stride_);
-    ap_value_.resize(n * ap_stride_);
-  }
   const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(n);
+  ap_count_.resize(n);
+  auto for_each_aggregate = [&](std::ptrdiff_t i, auto&& f) {  // f(a, v) for each entry's aggregate a
+    f(aggregate_[i], A.diagonal[i]);
+    const std::size_t o = A.start[i];
+    for (std::uint32_t k = 0; k < A.count[i]; ++k) f(aggregate_[A.column[o + k]], A.value[o + k]);
+  };
 #pragma omp parallel for schedule(static) if (rows > parallel_rows)
   for (std::ptrdiff_t i = 0; i < rows; ++i) {
-    const std::size_t base = static_cast<std::size_t>(i) * ap_stride_;
+    std::int32_t seen[64];  // the row's aggregates so far; a row past 64 of them counts its entries instead
+    std::uint32_t c = 0, entries = 0;
+    for_each_aggregate(i, [&](std::int32_t a, double) {
+      ++entries;
+      std::uint32_t e = 0;
+      while (e < c && e < 64 && seen[e] != a) ++e;
+      if (e < c && e < 64) return;
+      if (c < 64) seen[c] = a;
+      ++c;
+    });
+    ap_count_[i] = c <= 64 ? c : entries;
+  }
+  ap_start_.resize(n + 1);
+  ap_start_[0] = 0;
+  for (std::size_t i = 0; i < n; ++i) ap_start_[i + 1] = ap_start_[i] + ap_count_[i];
+  if (ap_aggregate_.size() < ap_start_[n]) {
+    const std::size_t room = ap_start_[n] + ap_start_[n] / 8;
+    ap_aggregate_ = std::vector<std::int32_t>(), ap_value_ = std::vector<double>();
+    ap_aggregate_.resize(room), ap_value_.resize(room);
+  }
+#pragma omp parallel for schedule(static) if (rows > parallel_rows)
+  for (std::ptrdiff_t i = 0; i < rows; ++i) {
+    const std::size_t base = ap_start_[i];
     std::uint32_t c = 0;
-    auto add = [&](std::int32_t a, double v) {
+    for_each_aggregate(i, [&](std::int32_t a, double v) {
       for (std::uint32_t e = 0; e < c; ++e)
         if (ap_aggregate_[base + e] == a) {
           ap_value_[base + e] += v;
@@ -155,10 +188,7 @@ void TwoLevelPreconditioner::build_ap(const SystemMatrix& A) {
       ap_aggregate_[base + c] = a;
       ap_value_[base + c] = v;
       ++c;
-    };
-    add(aggregate_[i], A.diagonal[i]);
-    const std::size_t o = static_cast<std::size_t>(i) * A.stride;
-    for (std::uint32_t k = 0; k < A.count[i]; ++k) add(aggregate_[A.column[o + k]], A.value[o + k]);
+    });
     ap_count_[i] = c;
   }
 }
@@ -194,7 +224,7 @@ void TwoLevelPreconditioner::build_coarse(const SystemMatrix& A) {
       for (std::uint32_t m = member_start_[a]; m < member_start_[a + 1]; ++m) {
         const std::uint32_t i = member_[m];
         d += A.diagonal[i];
-        const std::size_t o = static_cast<std::size_t>(i) * A.stride;
+        const std::size_t o = A.start[i];
         for (std::uint32_t k = 0; k < A.count[i]; ++k) {
           const std::int32_t b = aggregate_[A.column[o + k]];
           if (b <= a) {
@@ -305,7 +335,7 @@ void TwoLevelPreconditioner::apply(const SystemMatrix& A, const SymmetricProduct
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     z[i] += ec[aggregate_[i]];
     double s = 0;
-    const std::size_t base = static_cast<std::size_t>(i) * ap_stride_;
+    const std::size_t base = ap_start_[i];
     for (std::size_t e = base; e < base + ap_count_[i]; ++e) s += ap_value_[e] * ec[ap_aggregate_[e]];
     t_[i] -= s;  // r - A z after the coarse correction
   }

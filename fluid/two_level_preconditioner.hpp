@@ -29,6 +29,7 @@ class TwoLevelPreconditioner {
   bool setup(const SystemMatrix& A);
   // z = M^-1 r; the product with A (the multiplicative form's) from A's compact copy
   void apply(const SystemMatrix& A, const SymmetricProduct& product, const std::vector<double>& r, std::vector<double>& z);
+  std::size_t bytes() const;
 
  private:
   struct Impl;
@@ -44,8 +45,8 @@ class TwoLevelPreconditioner {
   static constexpr std::size_t aggregation_blocks = 2;
   std::vector<std::uint32_t> block_seeds_;  // aggregates seeded per block, then their offsets
   std::vector<std::uint32_t> member_start_, member_;  // the rows of each aggregate
-  // A P, row by row (ELLPACK like A): the coarse correction's effect on the residual without a full product
-  std::size_t ap_stride_ = 0;
+  // A P, row by row, packed: the coarse correction's effect on the residual without a full product
+  std::vector<std::size_t> ap_start_;
   std::vector<std::uint32_t> ap_count_;
   std::vector<std::int32_t> ap_aggregate_;
   std::vector<double> ap_value_;

@@ -62,6 +62,11 @@ class Wcsph {
   // the pair terms the water received from it, so that water and boundaries exchange momentum exactly.
   const std::vector<Vec<Dim>>& reaction() const { return reaction_; }
   const std::vector<std::int32_t>& reaction_owner() const { return p_.owner; }
+  MemoryReport memory() const {
+    return {{"particles", p_.bytes()},
+            {"neighbour list", neighbours_.bytes()},
+            {"per-particle terms", held_bytes(drho_, rho_n_, velocity_n_, density_gradient_, reaction_)}};
+  }
 
  private:
   void rates();  // wall pressure, then drho/dt (drho_) and dv/dt (acceleration) of the water

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <omp.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -118,6 +119,23 @@ struct RunCommand {
   bool resume = false;
 };
 
+// Peak resident memory per particle, and what the fluid model's parts hold of it (none is freed in a run,
+// so what they hold at the end they held at the peak); the rest is the program, its libraries, the bodies
+// and the output's buffers.
+template <int Dim>
+void print_memory(const Simulation<Dim>& sim) {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const double peak = 1024.0 * static_cast<double>(usage.ru_maxrss), n = std::max<double>(1.0, sim.particles().size());
+  fmt::print("memory: peak {} resident, {:.0f} bytes per particle; per particle:", format_bytes(peak), peak / n);
+  double held = 0;
+  for (const MemoryShare& m : sim.fluid().memory()) {
+    fmt::print(" {} {:.0f},", m.holder, m.bytes / n);
+    held += static_cast<double>(m.bytes);
+  }
+  fmt::print(" the rest {:.0f} (program, libraries, bodies, output)\n", std::max(0.0, peak - held) / n);
+}
+
 template <int Dim>
 int report(const Simulation<Dim>& sim, const Scene& scene, Output& out, bool energy_budget, int status) {
   const auto& p = sim.particles();
@@ -125,6 +143,7 @@ int report(const Simulation<Dim>& sim, const Scene& scene, Output& out, bool ene
   fmt::print("summary: {} steps to t = {:.6g} s in {:.2f} s wall ({} threads); {:.3g} particle-steps/s; {} frames -> {}\n",
              sim.steps(), sim.time(), wall, omp_get_max_threads(), p.size() * sim.steps() / std::max(wall, 1e-9),
              out.frames(), out.path());
+  print_memory(sim);
   if (sim.spilled() > 0)
     fmt::print("spilled: {} water particles ({:.3g} kg) left the tank over its walls' top, the first at t = {:.6g} s; "
                "the run went on without them\n",

@@ -16,12 +16,10 @@
 namespace flotsam {
 
 namespace {
-// Peak resident bytes per particle: the slopes of peak RSS between two sizes of the dam breaks, rounded up
-// (docs/reliability.md); the pressure system and its preconditioner make most of ISPH's.
-double bytes_per_particle(const Scene& s) {
-  if (s.fluid.model == FluidModel::wcsph) return s.dimension == 2 ? 700.0 : 1000.0;
-  return 3300.0;
-}
+// Peak resident bytes per particle: the slopes of peak RSS between two sizes of the dam breaks, rounded up,
+// both raised to cover the 3D flood with its bodies (docs/reliability.md); the kernel pairs and the pressure
+// system make most of ISPH's.
+double bytes_per_particle(const Scene& s) { return s.fluid.model == FluidModel::wcsph ? 600.0 : 2200.0; }
 constexpr double program_bytes = 40e6;  // the program and its libraries, no particles
 
 // A body's particles: a shell one kernel support deep inside its bounding box (filled for a body solved

@@ -42,10 +42,10 @@ void check_solvers() {
   std::size_t asymmetric = 0;
   for (std::size_t i = 0; i < A.rows; ++i)
     for (std::uint32_t c = 0; c < A.count[i]; ++c) {
-      const std::uint32_t j = A.column[i * A.stride + c];
+      const std::uint32_t j = A.column[A.start[i] + c];
       bool ok = false;
       for (std::uint32_t e = 0; e < A.count[j]; ++e)
-        ok = ok || (A.column[j * A.stride + e] == i && A.value[j * A.stride + e] == A.value[i * A.stride + c]);
+        ok = ok || (A.column[A.start[j] + e] == i && A.value[A.start[j] + e] == A.value[A.start[i] + c]);
       asymmetric += !ok;
     }
   CHECK(asymmetric == 0);
@@ -112,7 +112,7 @@ TEST_CASE("two-level preconditioner: a coarse block cut off by the dropping stay
     std::uint32_t c = 0;
     double diag = 0;
     auto couple = [&](std::size_t j, double a) {
-      A.column[i * A.stride + c] = static_cast<std::uint32_t>(j), A.value[i * A.stride + c] = -a, ++c, diag += a;
+      A.column[A.start[i] + c] = static_cast<std::uint32_t>(j), A.value[A.start[i] + c] = -a, ++c, diag += a;
     };
     if (i % half > 0 || i == half) couple(i - 1, i == half ? weak : 1.0);
     if (i % half < half - 1 || i == half - 1) couple(i + 1, i == half - 1 ? weak : 1.0);

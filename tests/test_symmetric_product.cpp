@@ -31,8 +31,8 @@ SystemMatrix lattice_laplacian(int m) {
           if (q[0] < 0 || q[1] < 0 || q[2] < 0 || q[0] >= m || q[1] >= m || q[2] >= m) continue;
           const std::uint32_t j = id(q[0], q[1], q[2]);
           const double w = weight(std::min(i, j), std::max(i, j));
-          A.column[i * A.stride + c] = j;
-          A.value[i * A.stride + c] = -w;
+          A.column[A.start[i] + c] = j;
+          A.value[A.start[i] + c] = -w;
           diag += w;
           ++c;
         }
@@ -42,7 +42,7 @@ SystemMatrix lattice_laplacian(int m) {
   A.count[7] = 0, A.diagonal[7] = 1.0;  // an isolated (pinned) row, as pin_floating_components makes
   for (std::size_t i = 0; i < A.rows; ++i)
     for (std::uint32_t k = 0; k < A.count[i]; ++k)
-      if (A.column[i * A.stride + k] == 7) A.value[i * A.stride + k] = 0.0;
+      if (A.column[A.start[i] + k] == 7) A.value[A.start[i] + k] = 0.0;
   ++A.version;
   return A;
 }
@@ -61,7 +61,7 @@ void check_against_ellpack(const SystemMatrix& A, int threads) {
   for (std::size_t i = 0; i < A.rows; ++i) {
     // float rounding is 6e-8 relative per entry, on the differences x_j - x_i when the row sum is kept
     double s = 0;
-    for (std::uint32_t k = 0; k < A.count[i]; ++k) s += std::abs(A.value[i * A.stride + k] * (x[A.column[i * A.stride + k]] - x[i]));
+    for (std::uint32_t k = 0; k < A.count[i]; ++k) s += std::abs(A.value[A.start[i] + k] * (x[A.column[A.start[i] + k]] - x[i]));
     worst = std::max(worst, std::abs(yc[i] - ye[i]) / (s + 1e-300 + std::abs(A.diagonal[i] * x[i]) * 1e-12));
   }
   INFO("threads " << threads << ": worst row error over the row's |a_ij (x_j - x_i)| " << worst);

@@ -37,6 +37,8 @@ class FluidSolver {
   virtual std::string step_keys() const = 0;
   // What the run's plan says of it beyond the scene (a derived default), or nothing.
   virtual std::string plan() const { return {}; }
+  // The bytes each of its parts holds (docs/performance.md, "Where the bytes go").
+  virtual MemoryReport memory() const = 0;
   virtual void save(StateArchive& a) const = 0;
   virtual void restore(const StateArchive& a) = 0;
 };

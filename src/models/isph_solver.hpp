@@ -20,6 +20,7 @@ class IsphSolver final : public FluidSolver<Dim> {
   double planned_motion() const override { return run_.scene.time.cfl; }
   std::string planned_motion_text() const override;
   std::string step_keys() const override { return "a smaller time.cfl or time.max_dt"; }
+  MemoryReport memory() const override { return f_.memory(); }
   void save(StateArchive& a) const override { f_.save(a); }
   void restore(const StateArchive& a) override { f_.restore(a); }
   Isph<Dim>& model() { return f_; }

@@ -25,6 +25,7 @@ class WcsphSolver final : public FluidSolver<Dim> {
   std::string planned_motion_text() const override { return "at most"; }
   std::string step_keys() const override { return "a smaller fluid.wcsph.cfl or time.max_dt"; }
   std::string plan() const override;
+  MemoryReport memory() const override { return f_.memory(); }
   void save(StateArchive& a) const override { f_.save(a); }
   void restore(const StateArchive& a) override { f_.restore(a); }
 
