@@ -16,10 +16,13 @@
 namespace flotsam {
 
 namespace {
-// Peak resident bytes per particle: the slopes of peak RSS between two sizes of the dam breaks, rounded up,
-// both raised to cover the 3D flood with its bodies (docs/reliability.md); the kernel pairs and the pressure
-// system make most of ISPH's.
-double bytes_per_particle(const Scene& s) { return s.fluid.model == FluidModel::wcsph ? 600.0 : 2200.0; }
+// Peak resident bytes of the particles (docs/reliability.md), fitted to peak RSS on the dam breaks and the
+// 3D flood and rounded up. ISPH's water and bodies hold the kernel pairs and the pressure system's rows, a
+// wall only its share of them (a tank's walls are most of its particles, its water most of its bytes).
+double particle_bytes(const Scene& s, const RunSize& r) {
+  if (s.fluid.model == FluidModel::wcsph) return 700.0 * r.particles();
+  return (s.dimension == 2 ? 2000.0 : 6000.0) * (r.water + r.body) + 400.0 * r.wall;
+}
 constexpr double program_bytes = 40e6;  // the program and its libraries, no particles
 
 // A body's particles: a shell one kernel support deep inside its bounding box (filled for a body solved
@@ -100,7 +103,7 @@ RunSize estimate_run_size(const Scene& s) {
   for (const auto* list : {&s.bodies, &s.obstacles})
     for (const auto& b : *list)
       r.body += dim == 2 ? body_particles<2>(s, b, dx, support) : body_particles<3>(s, b, dx, support);
-  r.memory = program_bytes + bytes_per_particle(s) * r.particles();
+  r.memory = program_bytes + particle_bytes(s, r);
   r.output = least_output_bytes(s, r.particles(), s.bodies.size());
   return r;
 }

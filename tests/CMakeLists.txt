@@ -202,7 +202,7 @@ set_tests_properties(check_prints_the_size_first PROPERTIES PASS_REGULAR_EXPRESS
 add_test(NAME run_refuses_a_scene_larger_than_memory COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/dam_break_3d.yaml
   --set fluid.spacing=1e-5 -o ${CMAKE_CURRENT_BINARY_DIR}/too_large.h5)
 set_tests_properties(run_refuses_a_scene_larger_than_memory PROPERTIES PASS_REGULAR_EXPRESSION
-  "--set fluid.spacing: fluid.spacing: at 1e-05 m the run needs about [0-9.e+]+ GB of memory \\([0-9.e+]+ million particles at about 2200 bytes each\\) and this machine has [0-9.]+ GB available; a spacing of 0.00[0-9]+ m or more would fit")
+  "--set fluid.spacing: fluid.spacing: at 1e-05 m the run needs about [0-9.e+]+ GB of memory \\([0-9.e+]+ million particles at about [0-9]+ bytes each\\) and this machine has [0-9.]+ GB available; a spacing of 0.00[0-9]+ m or more would fit")
 add_test(NAME check_does_not_build_a_scene_larger_than_memory COMMAND flotsam check ${PROJECT_SOURCE_DIR}/scenes/dam_break_3d.yaml
   --set fluid.spacing=1e-5)
 set_tests_properties(check_does_not_build_a_scene_larger_than_memory PROPERTIES TIMEOUT 10 PASS_REGULAR_EXPRESSION
