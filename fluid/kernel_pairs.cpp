@@ -13,7 +13,7 @@ void KernelPairs<Dim>::build(const Particles<Dim>& p, const NeighbourList<Dim>& 
   start_.resize(n + 1);
   count_.resize(n);
   capacity_ = nl.capacity();
-  // room for every candidate: one pass, no counting first (with the skin of 0.1 h, 86 % of them are pairs in 3D)
+  // room for every candidate: one pass, no counting first (with the skin of 0.1 h, about (2/2.1)^3 = 86 % of them are pairs in 3D)
   start_[0] = 0;
   for (std::size_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + nl.of(i).size();
   const std::size_t room = start_[n];

@@ -138,11 +138,10 @@ std::uint32_t NeighbourList<Dim>::for_each_candidate(const Particles<Dim>& p, st
 
 template <int Dim>
 void NeighbourList<Dim>::search(const Particles<Dim>& p) {
-  // A block of particles at a time, each block's candidates packed in its own buffer (a fixed stride per
-  // particle held room for the most crowded one at every particle, the dry walls' too; a count first
-  // doubled the search). A block's buffer has the room one build needed and an eighth more; a block that
-  // outgrows it (the first build, water reaching dry walls) is given room and searched again, one that
-  // needs less than two thirds of it (the sort moves particles between blocks) is given less.
+  // A block of particles at a time, each block's candidates packed in its own buffer, in one pass: room
+  // for the most crowded particle at every particle filled memory with the dry walls' (docs/performance.md).
+  // A buffer has the room one build needed and an eighth more; a block that outgrows it is given room and
+  // searched again, one that needs less than two thirds of it (the sort moves particles) is given less.
   const std::size_t n = p.size(), blocks = (n + block - 1) / block;
   count_.resize(n);
   offset_.resize(n);

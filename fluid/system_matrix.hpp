@@ -1,8 +1,8 @@
 // Sparse symmetric matrix of the pressure system: the diagonal apart (for the Jacobi preconditioner)
 // and the off-diagonal entries of row i from start[i], with room for as many as the caller gives it
 // (a particle's kernel pairs), so that rows are assembled in parallel, one row per particle, and the
-// buffers are reused step after step without allocation. (A fixed stride per row, the most crowded
-// row's, held twice the entries the rows have: docs/performance.md.)
+// buffers are reused step after step without allocation (a fixed stride per row, the most crowded
+// row's, filled memory with empty room: docs/performance.md).
 #pragma once
 #include <concepts>
 #include <cstdint>
