@@ -19,7 +19,7 @@ void KernelPairs<Dim>::build(const Particles<Dim>& p, const NeighbourList<Dim>& 
   const std::size_t room = start_[n];
   if (j_.size() < room) {  // grows rarely, with headroom: the wetted walls' lists grow step by step
     const std::size_t grown = room + room / 8;
-    for (auto* v : {&W_, &F_, &lap_}) *v = std::vector<double>(), v->resize(grown);
+    for (auto* v : {&W_, &F_, &lap_}) *v = std::vector<float>(), v->resize(grown);
     j_ = std::vector<std::uint32_t>(), j_.resize(grown);
   }
   const double s2 = nl.support() * nl.support();
@@ -33,7 +33,8 @@ void KernelPairs<Dim>::build(const Particles<Dim>& p, const NeighbourList<Dim>& 
       const double r = std::sqrt(r2);
       double W, F;
       k.W_and_F(r, W, F);
-      j_[c] = j, W_[c] = W, F_[c] = F, lap_[c] = laplacian_weight(k, p.volume, r, F);
+      j_[c] = j, W_[c] = static_cast<float>(W), F_[c] = static_cast<float>(F);
+      lap_[c] = static_cast<float>(laplacian_weight(k, p.volume, r, F));
       ++c;
     }
     count_[i] = static_cast<std::uint32_t>(c - start_[i]);

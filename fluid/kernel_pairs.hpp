@@ -1,8 +1,10 @@
 // The pairs strictly inside the kernel support at the current positions, each with its kernel value
-// W(r), F(r) = (dW/dr) / r and the Laplacian weight, evaluated once per step. The incompressible step reads
-// them in some ten passes between the summation density and the corrector, over unchanged positions;
-// computed in every pass, the square root and the two divisions of a pair bounded those passes (the
-// divider, not memory, was their limit in 3D). The Verlet list keeps its skin for the next steps.
+// W(r), F(r) = (dW/dr) / r and the Laplacian weight, evaluated once per step from the distance in double
+// and held in single precision (16 bytes a pair, not 28; the sums over them stay in double). The
+// incompressible step reads them in some ten passes between the summation density and the corrector,
+// over unchanged positions; computed in every pass, the square root and the two divisions of a pair
+// bounded those passes (the divider, not memory, was their limit in 3D). The Verlet list keeps its skin
+// for the next steps.
 #pragma once
 #include <cstdint>
 #include <vector>
@@ -32,7 +34,7 @@ class KernelPairs {
   std::size_t capacity_ = 0;
   std::vector<std::size_t> start_;  // per particle: its first pair; room for all its candidates
   std::vector<std::uint32_t> count_, j_;
-  std::vector<double> W_, F_, lap_;
+  std::vector<float> W_, F_, lap_;
 };
 
 // Calls f(j, x_ij, W, F, lap) for every neighbour j of i strictly inside the kernel support. x_ij from

@@ -8,6 +8,14 @@
 
 namespace flotsam {
 
+// The system's coefficient of the pair, rounded to the matrix's single precision: the diagonal and the
+// right side take the value the matrix holds, so that a row still sums to what its Dirichlet and wall
+// terms make it. Exact for two water particles, whose Laplacian weight is already single.
+template <int Dim>
+static double coefficient(const Particles<Dim>& p, std::uint32_t i, std::uint32_t j, double lap, double rho0) {
+  return static_cast<float>(lap * density_weight(p, i, j, rho0));
+}
+
 template <int Dim>
 void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, double dt, double rho0, double alpha,
                                     const Vec<Dim>& gravity) {
@@ -61,7 +69,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
       const bool water_j = is_fluid(p.kind[j]);
       by_boundary = by_boundary || p.kind[j] == ParticleKind::boundary;
       if (!water && !water_j) return;  // a wall row averages over water only
-      const double a = lap * density_weight(p, i, j, rho0);
+      const double a = coefficient(p, i, j, lap, rho0);
       diag += a;
       if (water) {
         // a boundary moves the water with it: its particles' velocities take part in the divergence
@@ -76,7 +84,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
       const std::int32_t col = row_of_[j];
       if (col >= 0) {
         A_.column[o + c] = static_cast<std::uint32_t>(col);
-        A_.value[o + c] = -a;
+        A_.value[o + c] = static_cast<float>(-a);
         ++c;
       } else {
         dirichlet = true;  // free-surface neighbour: its pressure is known
@@ -125,7 +133,7 @@ void PressurePoisson<Dim>::update_moving_rows(const Particles<Dim>& p, const Ker
     double b = 0;
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double, double lap) {
       if (!is_fluid(p.kind[j]) || !p.pressure_coupled(i, j)) return;
-      const double a = lap * density_weight(p, i, j, rho0);
+      const double a = coefficient(p, i, j, lap, rho0);
       b += p.material_density[j] * a * wall_g.dot(xij);
       if (row_of_[j] < 0) b += a * p.pressure[j];
     });
@@ -205,7 +213,7 @@ void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p) {
     }
     const std::size_t o = A_.start[r];
     for (std::uint32_t c = 0; c < A_.count[r]; ++c)
-      if (pin_[A_.column[o + c]]) A_.value[o + c] = 0.0;
+      if (pin_[A_.column[o + c]]) A_.value[o + c] = 0.0f;
   }
 }
 

@@ -19,7 +19,7 @@ void SymmetricProduct::update(const SystemMatrix& A) {
     const std::size_t o = A.start[i];
     std::uint32_t c = 0;
     for (std::uint32_t k = 0; k < A.count[i]; ++k)
-      c += A.column[o + k] > static_cast<std::uint32_t>(i) && A.value[o + k] != 0.0;
+      c += A.column[o + k] > static_cast<std::uint32_t>(i) && A.value[o + k] != 0.0f;
     start_[i + 1] = c;
   }
   start_[0] = 0;
@@ -29,15 +29,11 @@ void SymmetricProduct::update(const SystemMatrix& A) {
 #pragma omp parallel for schedule(static) if (n > parallel_rows)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     const std::size_t o = A.start[i];
-    double d = A.diagonal[i];
     std::uint32_t e = start_[i];
-    for (std::uint32_t k = 0; k < A.count[i]; ++k) {
-      const double v = A.value[o + k];
-      const float f = static_cast<float>(v);
-      d += v - static_cast<double>(f);  // the row's sum kept: what the rounding took off, on the diagonal
-      if (A.column[o + k] > static_cast<std::uint32_t>(i) && v != 0.0) column_[e] = A.column[o + k], value_[e++] = f;
-    }
-    diagonal_[i] = d;
+    for (std::uint32_t k = 0; k < A.count[i]; ++k)
+      if (A.column[o + k] > static_cast<std::uint32_t>(i) && A.value[o + k] != 0.0f)
+        column_[e] = A.column[o + k], value_[e++] = A.value[o + k];
+    diagonal_[i] = A.diagonal[i];
   }
   // blocks of rows with equal entries, one per thread; a small system runs on one (system_matrix.hpp)
   const int threads = n > parallel_rows ? omp_get_max_threads() : 1;

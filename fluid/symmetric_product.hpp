@@ -1,12 +1,9 @@
 // The product with the pressure matrix, y = A x, from a compact copy of A: its strict upper triangle
-// only (A is symmetric), in single precision, rows packed (CSR). The product is bound by memory: the
-// full matrix moves 12 bytes per entry, this copy 4 (half the entries at 8 bytes), which is what
-// the conjugate gradients spend most of their time on (docs/performance.md).
-// The diagonal stays in double and takes up what rounding the off-diagonal entries to float took off
-// each row's sum, so that A applied to a constant, or to a hydrostatic pressure of 5 kPa, stays exact
-// to double precision where the rounding alone would have left residuals of 1e-6 relative (the
-// solver's own tolerance). The difference from A is a symmetric perturbation of 6e-8 relative per
-// entry: CG solves it, as symmetric positive definite, to the same tolerance.
+// only (A is symmetric), rows packed (CSR), the entries A's own single-precision ones. The product is
+// bound by memory: the full matrix moves 8 bytes per entry, this copy 4 (half the entries at 8 bytes),
+// which is what the conjugate gradients spend most of their time on (docs/performance.md). The copy is
+// A exactly: the assembly rounds each pair's coefficient before it enters the diagonal, so a row's sum,
+// and A applied to a constant, are those of the single-precision entries (pressure_poisson.cpp).
 // Built once per assembly (one pass); each thread takes a block of rows of equal work, and what its
 // rows add below the diagonal to later rows it scatters into its own buffer, summed afterwards.
 #pragma once

@@ -22,7 +22,7 @@ struct SystemMatrix {
   std::vector<std::size_t> start;    // rows + 1: where each row's room begins in column and value
   std::vector<std::uint32_t> count;  // off-diagonal entries of each row
   std::vector<std::uint32_t> column;
-  std::vector<double> value;
+  std::vector<float> value;  // single precision, as the kernel pairs' Laplacian weights it is made of
   std::uint64_t version = 0;  // changed by every assembly: solvers keep what they derived from one version
 
   // n rows, row i with room for room(i) off-diagonal entries.
@@ -37,7 +37,7 @@ struct SystemMatrix {
     if (column.size() < start[n]) {  // with headroom: the wetted walls add rows step after step
       const std::size_t capacity = start[n] + start[n] / 8;
       column = std::vector<std::uint32_t>();  // freed first: the old entries need no copy
-      value = std::vector<double>();
+      value = std::vector<float>();
       column.resize(capacity), value.resize(capacity);
     }
   }

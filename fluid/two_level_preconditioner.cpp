@@ -69,7 +69,7 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
       if (aggregate_[i] >= 0) continue;
       const std::size_t o = A.start[i];
       double strongest = 0;
-      for (std::uint32_t k = 0; k < A.count[i]; ++k) strongest = std::max(strongest, -A.value[o + k]);
+      for (std::uint32_t k = 0; k < A.count[i]; ++k) strongest = std::max(strongest, -double(A.value[o + k]));
       const double strong = strong_coupling * strongest;
       bool free = true;
       for (std::uint32_t k = 0; k < A.count[i] && free; ++k)

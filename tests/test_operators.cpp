@@ -60,7 +60,8 @@ void check_operators(KernelType type) {
   auto& p = L.particles;
   summation_density(p, L.pairs, L.kernel);
   const std::size_t c = L.centre();
-  CHECK(p.density[c] == Approx(1000.0).epsilon(1e-9));
+  // the pairs hold W in single precision: each term within 2^-24 of its value, so is their sum
+  CHECK(p.density[c] == Approx(1000.0).epsilon(6e-8));
 
   // Gradient moment M = -sum V F x x^T is the identity for a full support.
   using Mat = Eigen::Matrix<double, Dim, Dim>;
@@ -90,7 +91,8 @@ void check_operators(KernelType type) {
 }
 
 // The kernel pairs hold what the pair loops computed for themselves: the same neighbours inside the
-// support, in the list's order, with the same r, F(r) and Laplacian weight to the last bit.
+// support, in the list's order, with the same r, and W(r), F(r) and the Laplacian weight rounded to single
+// precision from their double values.
 template <int Dim>
 void check_kernel_pairs() {
   Lattice<Dim> L(KernelType::cubic_spline, Dim == 2 ? 12 : 7, 0.01);
@@ -104,7 +106,9 @@ void check_kernel_pairs() {
   for (std::size_t i = 0; i < p.size(); ++i) {
     std::vector<std::array<double, 4>> expected, got;
     for_each_neighbour(p, L.neighbours, i, [&](std::uint32_t j, const Vec<Dim>&, double r) {
-      expected.push_back({double(j), L.kernel.W(r), L.kernel.F(r), laplacian_weight(L.kernel, p.volume, r)});
+      const auto single = [](double v) { return double(static_cast<float>(v)); };
+      expected.push_back({double(j), single(L.kernel.W(r)), single(L.kernel.F(r)),
+                          single(laplacian_weight(L.kernel, p.volume, r))});
     });
     for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>&, double W, double F, double lap) {
       got.push_back({double(j), W, F, lap});
