@@ -144,28 +144,30 @@ bool TwoLevelPreconditioner::setup(const SystemMatrix& A) {
 void TwoLevelPreconditioner::build_ap(const SystemMatrix& A) {
   // A P: row i's entries summed per aggregate (a row touches a few aggregates, against some 70 entries
   // of A's in 3D), packed: the aggregates each row touches counted first, then their sums filled in
-  // parallel, in A's order
+  // parallel, in A's order. Each thread's slot per aggregate finds it in the row in one step: in the
+  // count, the last row that met it; in the fill, its place in the row, valid if that place holds it.
   const std::size_t n = A.rows;
   const std::ptrdiff_t rows = static_cast<std::ptrdiff_t>(n);
+  auto& im = *impl_;
+  im.scratch.resize(omp_get_max_threads());
   ap_count_.resize(n);
   auto for_each_aggregate = [&](std::ptrdiff_t i, auto&& f) {  // f(a, v) for each entry's aggregate a
     f(aggregate_[i], A.diagonal[i]);
     const std::size_t o = A.start[i];
     for (std::uint32_t k = 0; k < A.count[i]; ++k) f(aggregate_[A.column[o + k]], A.value[o + k]);
   };
-#pragma omp parallel for schedule(static) if (rows > parallel_rows)
-  for (std::ptrdiff_t i = 0; i < rows; ++i) {
-    std::int32_t seen[64];  // the row's aggregates so far; a row past 64 of them counts its entries instead
-    std::uint32_t c = 0, entries = 0;
-    for_each_aggregate(i, [&](std::int32_t a, double) {
-      ++entries;
-      std::uint32_t e = 0;
-      while (e < c && e < 64 && seen[e] != a) ++e;
-      if (e < c && e < 64) return;
-      if (c < 64) seen[c] = a;
-      ++c;
-    });
-    ap_count_[i] = c <= 64 ? c : entries;
+#pragma omp parallel if (rows > parallel_rows)
+  {
+    std::vector<std::int32_t>& last_row = im.scratch[omp_get_thread_num()].slot;
+    last_row.assign(coarse_, -1);
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < rows; ++i) {
+      std::uint32_t c = 0;
+      for_each_aggregate(i, [&](std::int32_t a, double) {
+        if (last_row[a] != i) last_row[a] = static_cast<std::int32_t>(i), ++c;
+      });
+      ap_count_[i] = c;
+    }
   }
   ap_start_.resize(n + 1);
   ap_start_[0] = 0;
@@ -175,21 +177,25 @@ void TwoLevelPreconditioner::build_ap(const SystemMatrix& A) {
     ap_aggregate_ = std::vector<std::int32_t>(), ap_value_ = std::vector<double>();
     ap_aggregate_.resize(room), ap_value_.resize(room);
   }
-#pragma omp parallel for schedule(static) if (rows > parallel_rows)
-  for (std::ptrdiff_t i = 0; i < rows; ++i) {
-    const std::size_t base = ap_start_[i];
-    std::uint32_t c = 0;
-    for_each_aggregate(i, [&](std::int32_t a, double v) {
-      for (std::uint32_t e = 0; e < c; ++e)
-        if (ap_aggregate_[base + e] == a) {
+#pragma omp parallel if (rows > parallel_rows)
+  {
+    std::vector<std::int32_t>& place = im.scratch[omp_get_thread_num()].slot;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t i = 0; i < rows; ++i) {
+      const std::size_t base = ap_start_[i];
+      std::uint32_t c = 0;
+      for_each_aggregate(i, [&](std::int32_t a, double v) {
+        const std::int32_t e = place[a];
+        if (e >= 0 && static_cast<std::uint32_t>(e) < c && ap_aggregate_[base + e] == a) {
           ap_value_[base + e] += v;
           return;
         }
-      ap_aggregate_[base + c] = a;
-      ap_value_[base + c] = v;
-      ++c;
-    });
-    ap_count_[i] = c;
+        place[a] = static_cast<std::int32_t>(c);
+        ap_aggregate_[base + c] = a;
+        ap_value_[base + c] = v;
+        ++c;
+      });
+    }
   }
 }
 
