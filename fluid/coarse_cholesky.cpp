@@ -11,7 +11,14 @@ struct CoarseCholesky::Impl {
     cholmod_start(&common);
     common.print = 0;              // a failed factorisation is reported by factorise(), not on the terminal
     common.error_handler = nullptr;
-    common.supernodal = CHOLMOD_SUPERNODAL;
+    // Supernodal where the flops per entry of L are many (BLAS on dense blocks pays), else simplicial:
+    // the 3D dam break's coarse systems (1 300 unknowns, 52 flops an entry) factorised in 0.7 ms
+    // simplicial against 4.6 ms supernodal; the 3D flood's (7 000, 257) in 79 against 66 ms.
+    common.supernodal = CHOLMOD_AUTO;
+    common.supernodal_switch = supernodal_flops_per_entry;
+    common.final_ll = true;  // a simplicial factor as L L^T, packed, columns in order: what solve() reads
+    common.final_pack = true;
+    common.final_monotonic = true;
   }
   ~Impl() {
     if (factor) cholmod_free_factor(&factor, &common);
@@ -24,8 +31,12 @@ CoarseCholesky::~CoarseCholesky() = default;
 
 std::size_t CoarseCholesky::bytes() const {
   std::size_t s = held_bytes(first_column_, row_start_, value_start_, row_, permutation_, value_, inverse_diagonal_, y_);
-  if (const cholmod_factor* L = impl_->factor)  // supernodal: values, row patterns and the per-supernode arrays
-    s += L->xsize * sizeof(double) + L->ssize * sizeof(int) + (4 * L->nsuper + 3 * L->n) * sizeof(int);
+  if (const cholmod_factor* L = impl_->factor) {
+    if (L->is_super)  // values, row patterns and the per-supernode arrays
+      s += L->xsize * sizeof(double) + L->ssize * sizeof(int) + (4 * L->nsuper + 3 * L->n) * sizeof(int);
+    else  // values, rows, and per column its start, count, neighbours and permutation
+      s += L->nzmax * (sizeof(double) + sizeof(int)) + (6 * L->n + 3) * sizeof(int);
+  }
   return s;
 }
 
@@ -52,8 +63,20 @@ bool CoarseCholesky::factorise(int n, const std::vector<int>& column_start, cons
   cholmod_factorize(&A, im.factor, &im.common);
   const cholmod_factor& L = *im.factor;
   // not positive definite: the factorisation stopped at column minor (a warning, status > 0, else fine)
-  if (im.common.status < CHOLMOD_OK || L.minor < L.n || !L.is_super) return false;
+  if (im.common.status < CHOLMOD_OK || L.minor < L.n) return false;
+  supernodal_ = L.is_super;
+  if (L.is_super) {
+    keep_supernodes(L);
+  } else {
+    if (!L.is_ll || !L.is_monotonic) return false;
+    keep_columns(L);
+  }
+  permutation_.assign(static_cast<const int*>(L.Perm), static_cast<const int*>(L.Perm) + n);
+  y_.resize(n);
+  return true;
+}
 
+void CoarseCholesky::keep_supernodes(const cholmod_factor& L) {
   // The supernodes in our own arrays: their first columns, row patterns and values (in float)
   const int ns = static_cast<int>(L.nsuper);
   const int* super = static_cast<const int*>(L.super);
@@ -67,16 +90,36 @@ bool CoarseCholesky::factorise(int n, const std::vector<int>& column_start, cons
   row_.assign(s, s + pi[ns]);
   value_.resize(static_cast<std::size_t>(px[ns]));
   for (std::size_t k = 0; k < value_.size(); ++k) value_[k] = static_cast<float>(x[k]);
-  const int* perm = static_cast<const int*>(L.Perm);
-  permutation_.assign(perm, perm + n);
-  inverse_diagonal_.resize(n);
+  inverse_diagonal_.resize(L.n);
   for (int sn = 0; sn < ns; ++sn) {
     const int k1 = super[sn], columns = super[sn + 1] - k1, rows = pi[sn + 1] - pi[sn];
     for (int j = 0; j < columns; ++j)
       inverse_diagonal_[k1 + j] = 1.0 / static_cast<double>(value_[px[sn] + j * rows + j]);
   }
-  y_.resize(n);
-  return true;
+}
+
+void CoarseCholesky::keep_columns(const cholmod_factor& L) {
+  // A simplicial factor: each column a supernode of its own, its diagonal first (CHOLMOD's order), the
+  // columns copied without the room CHOLMOD may leave after them
+  const int n = static_cast<int>(L.n);
+  const int* p = static_cast<const int*>(L.p);
+  const int* count = static_cast<const int*>(L.nz);
+  const int* i = static_cast<const int*>(L.i);
+  const double* x = static_cast<const double*>(L.x);
+  first_column_.resize(n + 1);
+  row_start_.resize(n + 1);
+  row_start_[0] = 0;
+  for (int k = 0; k < n; ++k) first_column_[k] = k, row_start_[k + 1] = row_start_[k] + count[k];
+  first_column_[n] = n;
+  value_start_ = row_start_;
+  row_.resize(static_cast<std::size_t>(row_start_[n]));
+  value_.resize(row_.size());
+  inverse_diagonal_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    for (int e = 0; e < count[k]; ++e)
+      row_[row_start_[k] + e] = i[p[k] + e], value_[row_start_[k] + e] = static_cast<float>(x[p[k] + e]);
+    inverse_diagonal_[k] = 1.0 / static_cast<double>(value_[row_start_[k]]);
+  }
 }
 
 void CoarseCholesky::solve(const std::vector<double>& b, std::vector<double>& x) const {

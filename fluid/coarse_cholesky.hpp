@@ -1,6 +1,7 @@
 // Sparse Cholesky factor of the two-level preconditioner's coarse matrix, A_c = P^T L L^T P with P
-// CHOLMOD's fill-reducing permutation: CHOLMOD orders and factorises (supernodal), the solves are our
-// own. The factor is applied in every CG iteration on one thread, so its supernodes are kept in single
+// CHOLMOD's fill-reducing permutation: CHOLMOD orders and factorises (supernodal where the factor has
+// dense blocks, else simplicial), the solves are our own, a simplicial factor's columns taken as
+// supernodes of one column. The factor is applied in every CG iteration on one thread, so its supernodes are kept in single
 // precision (half the memory to stream; L_f L_f^T is still symmetric positive definite) and solved by
 // a plain loop over them: CHOLMOD's solve, a BLAS call per small supernode, took 1.8 ms of the 3D
 // flood's coarse system (9 400 unknowns, 0.53 million entries in L) against 0.9 ms here
@@ -11,6 +12,8 @@
 #include <vector>
 
 #include "memory.hpp"
+
+struct cholmod_factor_struct;
 
 namespace flotsam {
 
@@ -28,12 +31,18 @@ class CoarseCholesky {
   // x = A_c^-1 b (x may alias b)
   void solve(const std::vector<double>& b, std::vector<double>& x) const;
   std::size_t factor_entries() const { return value_.size(); }
+  bool supernodal() const { return supernodal_; }  // the last factor's kind
   std::size_t bytes() const;  // CHOLMOD's factor and our single-precision copy of it
 
  private:
+  // CHOLMOD's AUTO choice: supernodal from this many flops per entry of L
+  static constexpr double supernodal_flops_per_entry = 100;
   struct Impl;  // CHOLMOD's workspace and factor
+  void keep_supernodes(const cholmod_factor_struct& L);
+  void keep_columns(const cholmod_factor_struct& L);
   std::unique_ptr<Impl> impl_;
   int n_ = 0;
+  bool supernodal_ = false;
   std::vector<int> first_column_, row_start_, value_start_, row_;  // per supernode; rows of all
   std::vector<int> permutation_;
   std::vector<float> value_;    // each supernode's columns, column-major, below and on the diagonal

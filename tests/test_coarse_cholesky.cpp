@@ -1,6 +1,6 @@
-// The coarse Cholesky factor of the two-level preconditioner (CHOLMOD's supernodal factor, our solve in
-// single precision) against a 3D graph Laplacian with a known solution, and its refusal of an
-// indefinite matrix.
+// The coarse Cholesky factor of the two-level preconditioner (CHOLMOD's supernodal or simplicial factor,
+// our solve in single precision) against 3D graph Laplacians with a known solution, and its refusal of
+// an indefinite matrix.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -48,6 +48,7 @@ TEST_CASE("coarse Cholesky: solves a 3D Laplacian to single-precision accuracy",
   const std::vector<double> b = A.multiply(exact);
   CoarseCholesky chol;
   REQUIRE(chol.factorise(A.n, A.start, A.row, A.value));
+  CHECK(chol.supernodal());  // a large 3D grid's factor has dense blocks
   CHECK(chol.factor_entries() > static_cast<std::size_t>(A.start[A.n]));  // fill-in
   std::vector<double> x(A.n);
   chol.solve(b, x);
@@ -61,9 +62,11 @@ TEST_CASE("coarse Cholesky: solves a 3D Laplacian to single-precision accuracy",
   std::vector<double> y = b;
   chol.solve(y, y);
   for (int r = 0; r < A.n; ++r) REQUIRE(y[r] == x[r]);
-  // factorised again (another matrix, the same object): the earlier factor is replaced
+  // factorised again (another matrix, the same object): the earlier factor is replaced; a small
+  // grid's factor is simplicial, its columns solved as supernodes of one column
   const Grid B(7, 7.0);
   REQUIRE(chol.factorise(B.n, B.start, B.row, B.value));
+  CHECK_FALSE(chol.supernodal());
   std::vector<double> ones(B.n, 1.0), z(B.n);
   chol.solve(B.multiply(ones), z);
   for (double v : z) REQUIRE(v == Approx(1.0).epsilon(1e-5));
