@@ -189,7 +189,7 @@ struct Scene {
 
   struct PressurePoisson {
     PoissonSolver solver = PoissonSolver::cg;
-    Preconditioner preconditioner = Preconditioner::two_level;
+    Preconditioner preconditioner = Preconditioner::two_level_additive;
     double relaxation = 0.1;  // alpha of seed 000 eq. (1); docs/validation.md, hydrostatic pre-study
     double tolerance = 1e-6;
     int max_iterations = 2000;
