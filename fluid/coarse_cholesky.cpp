@@ -11,9 +11,8 @@ struct CoarseCholesky::Impl {
     cholmod_start(&common);
     common.print = 0;              // a failed factorisation is reported by factorise(), not on the terminal
     common.error_handler = nullptr;
-    // Supernodal where the flops per entry of L are many (BLAS on dense blocks pays), else simplicial:
-    // the 3D dam break's coarse systems (1 300 unknowns, 52 flops an entry) factorised in 0.7 ms
-    // simplicial against 4.6 ms supernodal; the 3D flood's (7 000, 257) in 79 against 66 ms.
+    // Supernodal where the flops per entry of L are many, else simplicial: a BLAS call per small
+    // supernode costs more than it saves (docs/performance.md, "Time per step").
     common.supernodal = CHOLMOD_AUTO;
     common.supernodal_switch = supernodal_flops_per_entry;
     common.final_ll = true;  // a simplicial factor as L L^T, packed, columns in order: what solve() reads
