@@ -1,11 +1,10 @@
 // Sparse Cholesky factor of the two-level preconditioner's coarse matrix, A_c = P^T L L^T P with P
 // CHOLMOD's fill-reducing permutation: CHOLMOD orders and factorises (supernodal where the factor has
 // dense blocks, else simplicial), the solves are our own, a simplicial factor's columns taken as
-// supernodes of one column. The factor is applied in every CG iteration on one thread, so its supernodes are kept in single
-// precision (half the memory to stream; L_f L_f^T is still symmetric positive definite) and solved by
-// a plain loop over them: CHOLMOD's solve, a BLAS call per small supernode, took 1.8 ms of the 3D
-// flood's coarse system (9 400 unknowns, 0.53 million entries in L) against 0.9 ms here
-// (docs/performance.md).
+// supernodes of one column. The factor is applied in every CG iteration on one thread, so its
+// supernodes are kept in single precision (half the memory to stream; L_f L_f^T is still symmetric
+// positive definite) and solved by a plain loop over them: CHOLMOD's solve, a BLAS call per small
+// supernode, took twice as long (docs/performance.md).
 #pragma once
 #include <cstdint>
 #include <memory>

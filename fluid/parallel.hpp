@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <utility>
 
 namespace flotsam {
 
@@ -73,11 +74,12 @@ double min_over_particles(std::ptrdiff_t n, double start, F&& f) {
   return m;
 }
 
-// The largest f(i) (a count), 0 for none, over i in [0, n), the work varying from one to the next.
+// The largest f(i) (a count), 0 for none, over i in [0, n), the work varying from one to the next;
+// `chunk` consecutive i at a time per thread.
 template <class F>
-std::size_t max_over_neighbourhoods(std::ptrdiff_t n, F&& f) {
+std::size_t max_over_neighbourhoods(std::ptrdiff_t n, F&& f, int chunk = 256) {
   std::size_t m = 0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : m)
+#pragma omp parallel for schedule(dynamic, chunk) reduction(max : m)
   for (std::ptrdiff_t i = 0; i < n; ++i) m = std::max(m, f(i));
   return m;
 }
@@ -85,10 +87,7 @@ std::size_t max_over_neighbourhoods(std::ptrdiff_t n, F&& f) {
 // The largest of f(b) (a size) over b in [0, n), each b a block of particles, one at a time per thread.
 template <class F>
 std::size_t max_over_blocks(std::ptrdiff_t n, F&& f) {
-  std::size_t m = 0;
-#pragma omp parallel for schedule(dynamic, 1) reduction(max : m)
-  for (std::ptrdiff_t b = 0; b < n; ++b) m = std::max(m, f(b));
-  return m;
+  return max_over_neighbourhoods(n, std::forward<F>(f), 1);
 }
 
 // The sum of f(i) (a count) over i in [0, n), the work varying from one to the next.

@@ -119,9 +119,9 @@ struct RunCommand {
   bool resume = false;
 };
 
-// Peak resident memory per particle, and what the fluid model's parts hold of it (none is freed in a run,
-// so what they hold at the end they held at the peak); the rest is the program, its libraries, the bodies
-// and the output's buffers.
+// Peak resident memory per particle, and what the fluid model's parts hold of it at the end (their buffers
+// are kept from step to step, so about what they held at the peak); the rest is the program, its
+// libraries, the bodies and the output's buffers.
 template <int Dim>
 void print_memory(const Simulation<Dim>& sim) {
   rusage usage{};
