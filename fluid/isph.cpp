@@ -101,7 +101,9 @@ void Isph<Dim>::predictor(double dt) {
 
 template <int Dim>
 void Isph<Dim>::pressure_poisson_assembly(double dt) {
-  ppe_.assemble(p_, pairs_, dt, par_.rho0, par_.alpha, par_.gravity);
+  // alpha a step, not a fixed fraction: a fixed one corrects faster the shorter the step (docs/methods.md)
+  const double alpha = std::min(1.0, dt / par_.relaxation_time);
+  ppe_.assemble(p_, pairs_, dt, par_.rho0, alpha, par_.gravity);
 }
 
 template <int Dim>

@@ -24,7 +24,7 @@ struct IsphParameters {
   double rho0 = 1000;                 // kg/m^3
   double nu = 1e-6;                   // kinematic viscosity, m^2/s
   Vec<Dim> gravity = Vec<Dim>::Zero();  // m/s^2
-  double alpha = 0.1;                 // relaxation of the density-invariance term, 0 <= alpha <= 1
+  double relaxation_time = 0.01;      // s: the density-invariance term's alpha is dt / relaxation_time, at most 1
   double beta = 0.95;                 // free surface where rho < beta rho0
   PressureSolverType solver = PressureSolverType::cg;
   bool two_level = true;              // cg: the two-level preconditioner, else Jacobi

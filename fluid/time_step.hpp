@@ -9,7 +9,7 @@ namespace flotsam {
 
 struct TimeStepLimits {
   double cfl = 0.2;       // dt <= cfl h / |u|max
-  double max_dt = 1e-3;   // the scene's bound
+  double max_dt = 1e-3;   // the scene's bound; infinity: none
 };
 
 inline double isph_time_step(const TimeStepLimits& lim, double h, double max_speed, double nu,

@@ -5,10 +5,10 @@
 # The drop sends waves to the tank's ends, where damping zones (beaches) take them out, and sheds eddies
 # at the box's corners, which the Smagorinsky eddy viscosity drains; without them the box heaves with
 # the slosh for as long as the run lasts (docs/validation.md). The level probes stand in the zones, which
-# leave the level alone, where the box cannot drift over them. The relaxation of the density term is
-# 0.05 (default 0.1): the term feeds the noise of a disturbed surface, and with 0.05 the box settles
-# closer (docs/validation.md; the default stays 0.1 because with 0.05 the strong coupling of a circle
-# landing on the floor diverged).
+# leave the level alone, where the box cannot drift over them. The density term's relaxation time is
+# 0.02 s (default 0.01 s; alpha 0.05 at 1 ms steps): the term feeds the noise of a disturbed surface,
+# and with it the box settles closer (docs/validation.md; the default stays because with it the strong
+# coupling of a circle landing on the floor diverged).
 # Under WCSPH (--set fluid.model=wcsph; the eddy viscosity is the incompressible model's) it asks for
 # delta-SPH density diffusion: without it the run blew up at 2.6 s (docs/validation.md).
 name: floating-box-2d
@@ -17,7 +17,7 @@ fluid:
   model: isph
   spacing: 0.01
   turbulence: smagorinsky
-  pressure_poisson: { relaxation: 0.05 }
+  pressure_poisson: { relaxation_time: 0.02 }
   wcsph: { density_diffusion: antuono }
 time: { end: 6.0 }
 tank: { size: [1.0, 0.8] }

@@ -12,6 +12,7 @@
 #include "shape_spec.hpp"
 #include "triangle_mesh.hpp"
 #include "tank.hpp"
+#include "time_step.hpp"
 
 namespace flotsam {
 
@@ -44,10 +45,20 @@ double body_particles(const Scene& s, const BodySpec& b, double dx, double suppo
   }
   return solved_in_projection(s, b) ? outer : outer - inner;
 }
+
+// The fewest steps a run can take: every step is within the body-force and viscous limits and the cap,
+// whatever the flow's speed (fluid/time_step.hpp).
+double least_steps(const Scene& s) {
+  double g = 0;
+  for (double c : s.gravity) g += c * c;
+  const double h = s.fluid.smoothing_ratio * s.fluid.spacing;
+  const double longest = isph_time_step({s.time.cfl, s.time.max_dt}, h, 0, s.fluid.viscosity, std::sqrt(g));
+  return std::floor(s.time.end / longest);
+}
 }  // namespace
 
 double least_frames(const Scene& s) {
-  return std::floor(std::min(s.time.end / s.output.every, s.time.end / s.time.max_dt)) + 1;
+  return std::floor(std::min(s.time.end / s.output.every, least_steps(s))) + 1;
 }
 
 double least_output_bytes(const Scene& s, double particles, std::size_t bodies) {
@@ -56,7 +67,7 @@ double least_output_bytes(const Scene& s, double particles, std::size_t bodies) 
   for (OutputField f : s.output.fields)
     per_particle += f == OutputField::position || f == OutputField::velocity ? 8.0 * dim : f == OutputField::kind ? 1.0 : 8.0;
   if (bodies > 0 || !s.obstacles.empty()) per_particle += 4;  // the body index
-  const double steps = std::floor(s.time.end / s.time.max_dt);
+  const double steps = least_steps(s);
   // a statistics row: the six doubles every model writes; a body: time and its 22 columns; a probe: time
   // and a scalar
   const double per_step = 8.0 * 6 + static_cast<double>(bodies) * 8.0 * 23 + 8.0 * 2 * static_cast<double>(s.probes.size());

@@ -20,6 +20,7 @@
 #include "checked_yaml.hpp"
 #include "cubic_spline.hpp"
 #include "expression.hpp"
+#include "time_step.hpp"
 
 namespace flotsam {
 
@@ -685,7 +686,11 @@ void read_fluid(const Context& c, Map& top, Scene& s) {
     auto& p = s.fluid.pressure_poisson;
     p.solver = choose(ppe, "solver", p.solver);
     p.preconditioner = choose(ppe, "preconditioner", p.preconditioner);
-    p.relaxation = number(ppe, "relaxation", "the relaxation coefficient alpha", {0.0, 1.0}, p.relaxation);
+    if (ppe.has("relaxation"))
+      fail(c, ppe["relaxation"], "fluid.pressure_poisson.relaxation",
+           "replaced by relaxation_time (s), the time over which the density term takes out a density error: "
+           "alpha = dt / relaxation_time each step (alpha 0.1 at 1 ms steps is relaxation_time: 0.01)");
+    p.relaxation_time = number(ppe, "relaxation_time", "the density term's relaxation time (s)", positive, p.relaxation_time);
     p.tolerance = number(ppe, "tolerance", "the relative residual", {0.0, 1e-2, true, false}, p.tolerance);
     p.max_iterations = integer(ppe, "max_iterations", "the iteration limit", 1, 1000000, p.max_iterations);
     ppe.finish();
@@ -721,14 +726,42 @@ void read_gravity(const Context& c, Map& top, Scene& s) {
                                      s.where["gravity"], g, g == 0 ? " (the water will not settle)" : ""));
 }
 
+// time.max_dt: a positive number of seconds, or none for the physics' limits alone, which need gravity or
+// viscosity to bound a step taken at rest.
+double step_cap(const Context& c, Map& time, const Scene& s) {
+  if (!(time.has("max_dt") && time["max_dt"].IsScalar() && time["max_dt"].Scalar() == "none"))
+    return number(time, "max_dt", "the largest time step (s), or none", positive, 1e-3);
+  double g = 0;
+  for (double component : s.gravity) g += component * component;
+  if (g == 0 && s.fluid.viscosity == 0)
+    fail(c, time["max_dt"], "time.max_dt",
+         "none needs gravity or viscosity: without either nothing bounds a step taken at rest; give a number of seconds");
+  return std::numeric_limits<double>::infinity();
+}
+
+// A scene whose body-force or viscous limit alone holds every step below the run's floor (1e-9 of its
+// length, Simulation::require_step) is refused before it is built, at the key that sets the limit.
+void refuse_collapsed_step(const Context& c, Map& top, const Scene& s) {
+  const double g = std::sqrt(std::inner_product(s.gravity.begin(), s.gravity.end(), s.gravity.begin(), 0.0));
+  const double h = s.fluid.smoothing_ratio * s.fluid.spacing, nu = s.fluid.viscosity;
+  const double longest = isph_time_step({s.time.cfl, s.time.max_dt}, h, 0, nu, g);
+  if (longest >= 1e-9 * s.time.end) return;
+  const bool by_gravity = g > 0 && 0.25 * std::sqrt(h / g) <= longest * (1 + 1e-12);
+  fail(c, by_gravity ? top.node()["gravity"] : top.node()["fluid"]["viscosity"], by_gravity ? "gravity" : "fluid.viscosity",
+       fmt::format("its step limit, {:.3g} s ({}), is below 1e-9 of time.end = {:.6g} s: the run would take more than 10^9 "
+                   "steps",
+                   longest, by_gravity ? "0.25 sqrt(h / |g|)" : "0.125 h^2 / nu", s.time.end));
+}
+
 // The run's end and time-step limits (time:).
 void read_time(const Context& c, Map& top, Scene& s) {
   if (!top.has("time")) top.missing("time", "a mapping with end, ...");
   Map time(c, top["time"], "time");
   s.time.end = number(time, "end", "the end time (s)", positive);
   s.time.cfl = number(time, "cfl", "the CFL number (above 1: beyond the advective limit)", {0.0, 2.0, true, false}, 0.2);
-  s.time.max_dt = number(time, "max_dt", "the largest time step (s)", positive, 1e-3);
+  s.time.max_dt = step_cap(c, time, s);
   time.finish();
+  refuse_collapsed_step(c, top, s);
 }
 
 // The tank: its size, walls and motion, with the spacing checked against it.
@@ -1268,7 +1301,7 @@ void emit_fluid(YAML::Emitter& e, const Scene& s) {
   e << YAML::Key << "pressure_poisson" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "solver" << YAML::Value << name(s.fluid.pressure_poisson.solver);
   e << YAML::Key << "preconditioner" << YAML::Value << name(s.fluid.pressure_poisson.preconditioner);
-  e << YAML::Key << "relaxation" << YAML::Value << s.fluid.pressure_poisson.relaxation;
+  e << YAML::Key << "relaxation_time" << YAML::Value << s.fluid.pressure_poisson.relaxation_time;
   e << YAML::Key << "tolerance" << YAML::Value << s.fluid.pressure_poisson.tolerance;
   e << YAML::Key << "max_iterations" << YAML::Value << s.fluid.pressure_poisson.max_iterations;
   e << YAML::EndMap;
@@ -1531,7 +1564,9 @@ std::string to_yaml(const Scene& s) {
   e << YAML::Key << "time" << YAML::Value << YAML::BeginMap;
   e << YAML::Key << "end" << YAML::Value << s.time.end;
   e << YAML::Key << "cfl" << YAML::Value << s.time.cfl;
-  e << YAML::Key << "max_dt" << YAML::Value << s.time.max_dt;
+  e << YAML::Key << "max_dt" << YAML::Value;
+  if (std::isinf(s.time.max_dt)) e << "none";
+  else e << s.time.max_dt;
   e << YAML::EndMap;
   emit_tank(e, s);
   emit_water(e, s);

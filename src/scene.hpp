@@ -3,6 +3,7 @@
 #pragma once
 #include <algorithm>
 #include <array>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <memory>
@@ -190,7 +191,9 @@ struct Scene {
   struct PressurePoisson {
     PoissonSolver solver = PoissonSolver::cg;
     Preconditioner preconditioner = Preconditioner::two_level_additive;
-    double relaxation = 0.1;  // alpha of seed 000 eq. (1); docs/validation.md, hydrostatic pre-study
+    // s: the density term of seed 000 eq. (1) takes out a density error over this time, alpha = dt /
+    // relaxation_time a step, so that the correction's rate does not depend on the step (docs/methods.md)
+    double relaxation_time = 0.01;
     double tolerance = 1e-6;
     int max_iterations = 2000;
   };
@@ -222,7 +225,7 @@ struct Scene {
   struct Time {
     double end = 0;
     double cfl = 0.2;  // advective limit of isph, dt <= cfl h / |u|
-    double max_dt = 1e-3;
+    double max_dt = 1e-3;  // s; infinity: none, the physics' limits alone (docs/accuracy.md: why not the default)
   } time;
 
   // Prescribed motion of the tank's walls (fluid/tank_motion.hpp); the scene's geometry is the tank at

@@ -316,9 +316,9 @@ double Simulation<Dim>::require_step(double stable) const {
   for (const auto& v : particles_.velocity) fastest = std::max(fastest, v.norm());
   throw std::runtime_error(fmt::format(
       "at t = {:.6g} s (step {}) the stable time step fell to {:.3g} s, below 1e-9 of the run's length (time.end = "
-      "{:.6g} s): the run would take more than 10^9 steps. The fastest particle moves at {:.3g} m/s and gravity is "
-      "{:.3g} m/s^2: look at the scene's gravity and its bodies' velocities",
-      clock_.time, clock_.steps, stable, scene_.time.end, fastest, to_vec<Dim>(scene_.gravity).norm()));
+      "{:.6g} s): the run would take more than 10^9 steps. The fastest particle moves at {:.3g} m/s: look at the "
+      "scene's bodies' velocities and the tank's motion",
+      clock_.time, clock_.steps, stable, scene_.time.end, fastest));
 }
 
 namespace {

@@ -214,8 +214,14 @@ add_test(NAME run_warns_of_more_threads_than_cores COMMAND flotsam run ${PROJECT
 set_tests_properties(run_warns_of_more_threads_than_cores PROPERTIES PASS_REGULAR_EXPRESSION
   "warning: --threads 999 is more than the [0-9]+ cores this process may use")
 
-# A time step that collapses (gravity 1e30) stops the run at once, saying why.
+# A time step that collapses (walls shaken at 10^12 m/s) stops the run at once, saying why.
 add_test(NAME run_stops_when_the_step_collapses COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.yaml
-  --set "gravity=[0, -1e30]" -o ${CMAKE_CURRENT_BINARY_DIR}/collapsed_step.h5 --overwrite)
+  --set tank.motion.kind=harmonic_translation --set "tank.motion.direction=[1, 0]" --set tank.motion.amplitude=1
+  --set tank.motion.angular_frequency=1e12 -o ${CMAKE_CURRENT_BINARY_DIR}/collapsed_step.h5 --overwrite)
 set_tests_properties(run_stops_when_the_step_collapses PROPERTIES PASS_REGULAR_EXPRESSION
-  "warning: --set gravity: gravity: .g. = 1e.30 m/s.2.*run stopped: at t = 0 s .step 0. the stable time step fell to [0-9.e-]+ s, below 1e-9 of the run's length")
+  "run stopped: at t = 0 s .step 0. the stable time step fell to [0-9.e-]+ s, below 1e-9 of the run's length.*moves at 1e.12 m/s")
+# One that gravity alone would collapse (1e30 m/s^2) is refused before the run, at the key.
+add_test(NAME run_refuses_a_gravity_that_collapses_the_step COMMAND flotsam run ${PROJECT_SOURCE_DIR}/scenes/hydrostatic_2d.yaml
+  --set "gravity=[0, -1e30]" -o ${CMAKE_CURRENT_BINARY_DIR}/collapsed_step_g.h5 --overwrite)
+set_tests_properties(run_refuses_a_gravity_that_collapses_the_step PROPERTIES PASS_REGULAR_EXPRESSION
+  "--set gravity: gravity: its step limit, [0-9.e-]+ s .0.25 sqrt.h / .g.*is below 1e-9 of time.end = 2 s")

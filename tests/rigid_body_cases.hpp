@@ -46,12 +46,13 @@ bodies:
 }
 
 // A 0.2 x 0.1 m box of density ratio 0.5 released with its bottom at the surface of water 0.3 m deep in a
-// 0.6 m tank, with damping zones at the ends, the Smagorinsky eddy viscosity and relaxation 0.05; 4 s.
+// 0.6 m tank, with damping zones at the ends, the Smagorinsky eddy viscosity and the density term's
+// relaxation time 0.02 s; 4 s.
 // Its displaced 0.01 m^2 raises the level by 0.0167 m, so at rest its centre is at 0.3167 m.
 inline std::string drop_scene(const std::string& coupling) {
   return R"(name: drop
 dimension: 2
-fluid: { model: isph, spacing: 0.01, turbulence: smagorinsky, pressure_poisson: { relaxation: 0.05 } }
+fluid: { model: isph, spacing: 0.01, turbulence: smagorinsky, pressure_poisson: { relaxation_time: 0.02 } }
 time: { end: 4.0 }
 tank: { size: [0.6, 0.5] }
 coupling: )" + coupling + R"(

@@ -225,8 +225,8 @@ bodies:
 // deep in a 0.6 m tank plunges, heaves and comes to rest. Its displaced 0.01 m^2 raises the level by
 // 0.0167 m, so at rest its centre is at 0.3167 m. The drop sends waves to the ends, where damping zones take
 // them out, and sheds eddies at the corners, which the Smagorinsky eddy viscosity drains
-// (scenes/floating_box_2d.yaml does the same in a 1 m tank, also with the density term's relaxation at
-// 0.05, which feeds the surface's noise less). Over the last second the box must hold its height to 8 mm
+// (scenes/floating_box_2d.yaml does the same in a 1 m tank, also with the density term's relaxation time
+// at 0.02 s, which feeds the surface's noise less). Over the last second the box must hold its height to 8 mm
 // about the Archimedes height, its range's middle within 2.5 mm, at a mean speed below 0.05 m/s, with the
 // mean draft from the probes (in the zones, where the box cannot drift over them) within 5 % (2.5 mm, a
 // quarter spacing) too.

@@ -211,3 +211,34 @@ TEST_CASE("directories, binary files, tabs, duplicate keys and misspellings are 
                                                             Catch::Contains("a_directory is a directory, not a file"));
   std::filesystem::remove_all(dir);
 }
+
+// time.max_dt: none leaves the step to the physics' limits, and reads back; without gravity and viscosity
+// nothing would bound a step taken at rest, and the scene says so. A gravity that alone holds the step
+// below the run's floor is refused at its key.
+TEST_CASE("time.max_dt may be none where the physics bounds the step", "[scene]") {
+  using Catch::Matchers::Contains;
+  const std::string uncapped = replace(good, "end: 0.1", "end: 0.1\n  max_dt: none");
+  const Scene s = load_scene_text(uncapped, "scene.yaml");
+  CHECK(std::isinf(s.time.max_dt));
+  CHECK(to_yaml(load_scene_text(to_yaml(s), "resolved.yaml")) == to_yaml(s));
+  CHECK_THAT(error_of(replace(uncapped, "time:", "gravity: [0, 0]\ntime:"), {"fluid.viscosity=0"}),
+             Contains("scene.yaml:9:11: time.max_dt: none needs gravity or viscosity"));
+  CHECK_THAT(error_of(uncapped, {"time.max_dt=never"}), Contains("time.max_dt: expected the largest time step (s), or none"));
+  CHECK_THAT(error_of(good, {"gravity=[0, -1e30]"}),
+             Contains("--set gravity: gravity: its step limit") && Contains("is below 1e-9 of time.end = 0.1 s"));
+}
+
+// The density term's relaxation is a time (s), so that its rate does not follow the step; the fraction
+// a step of before is refused with the conversion.
+TEST_CASE("the density term's relaxation is a time, and the old fraction is refused with its conversion", "[scene]") {
+  using Catch::Matchers::Contains;
+  CHECK(load_scene_text(good, "scene.yaml").fluid.pressure_poisson.relaxation_time == 0.01);
+  CHECK(load_scene_text(good, "scene.yaml", {"fluid.pressure_poisson.relaxation_time=0.02"})
+            .fluid.pressure_poisson.relaxation_time == 0.02);
+  CHECK_THAT(error_of(good, {"fluid.pressure_poisson.relaxation=0.1"}),
+             Contains("fluid.pressure_poisson.relaxation: replaced by relaxation_time (s)") &&
+                 Contains("relaxation_time: 0.01"));
+  CHECK_THAT(error_of(good, {"fluid.pressure_poisson.relaxation_time=0"}),
+             Contains("fluid.pressure_poisson.relaxation_time: expected the density term's relaxation time (s)"));
+}
+

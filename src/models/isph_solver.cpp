@@ -18,7 +18,7 @@ IsphParameters<Dim> isph_parameters(const RunContext<Dim>& run) {
   par.rho0 = scene.fluid.density;
   par.nu = scene.fluid.viscosity;
   for (int d = 0; d < Dim; ++d) par.gravity[d] = scene.gravity[d];
-  par.alpha = scene.fluid.pressure_poisson.relaxation;
+  par.relaxation_time = scene.fluid.pressure_poisson.relaxation_time;
   par.beta = scene.fluid.free_surface_threshold;
   par.solver = scene.fluid.pressure_poisson.solver == PoissonSolver::cholmod ? PressureSolverType::cholmod : PressureSolverType::cg;
   par.two_level = scene.fluid.pressure_poisson.preconditioner != Preconditioner::jacobi;

@@ -1,0 +1,11 @@
+# The step length on Martin & Moyce's dam break (scenes/dam_break_2d.yaml, a/20): the CFL factor on the
+# flow speed against a cap on the step (none: the physics' limits alone), error against run time
+# (docs/accuracy.md). flotsam study scenes/studies/time_step_dam_break_2d.yaml
+scene: ../dam_break_2d.yaml
+grid:
+  time.cfl: [0.1, 0.2, 0.3, 0.4]
+  time.max_dt: [5.0e-4, 1.0e-3, 2.0e-3, 1.0]
+set: { fluid.spacing: 0.01 }
+threads: 1
+parallel: 2
+output: out/studies/time-step-dam-break-2d
