@@ -4,7 +4,7 @@
 scene: ../dam_break_2d.yaml
 grid:
   time.cfl: [0.1, 0.2, 0.3, 0.4]
-  time.max_dt: [5.0e-4, 1.0e-3, 2.0e-3, 1.0]
+  time.max_dt: [5.0e-4, 1.0e-3, 2.0e-3, none]
 set: { fluid.spacing: 0.01 }
 threads: 1
 parallel: 2
