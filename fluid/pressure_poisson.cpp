@@ -74,6 +74,9 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
       if (water) {
         // a boundary moves the water with it: its particles' velocities take part in the divergence
         if (p.kind[j] != ParticleKind::wall) div += divergence_term(p, i, j, xij, F);
+        // A walled owner's rows carry the step's (g - a_w) dt in their hydrostatic condition; against u* the
+        // divergence counted it again, a pressure on the owner that grew with the step (docs/methods.md).
+        if (is_walled_row(p, j)) div += p.volume * F * dt * (gravity - p.acceleration[j]).dot(xij);
       } else {
         b += p.material_density[j] * a * wall_g.dot(xij);
         const Vec<Dim> u_rel = p.velocity[j] - dt * p.acceleration[j] - p.velocity[i];  // u^n_f - u_w

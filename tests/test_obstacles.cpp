@@ -52,7 +52,8 @@ output: {file: ""}
 }  // namespace
 
 // A fixed block under water takes Archimedes' force, rho g V per metre of depth, upwards, and none
-// sideways. Measured (dx = 0.01 m, 0.2-0.5 s): 100.9 N against 98.1 N, +2.9 %; sideways below 0.01 N.
+// sideways. Measured (dx = 0.01 m, 0.2-0.5 s): 99.1 N against 98.1 N, +1.1 % (at 4 ms steps too); sideways
+// below 0.01 N.
 // The water's wall condition at the block is a tank wall's: the same lattice offset gives the tank's
 // hydrostatics within 0.4 % (docs/validation.md), and the block's four faces within 3 %.
 TEST_CASE("a fixed obstacle under water takes Archimedes' force", "[obstacles]") {
@@ -77,7 +78,7 @@ TEST_CASE("a fixed obstacle under water takes Archimedes' force", "[obstacles]")
 }
 
 // A pier standing on the floor under 0.1 m of still water is pressed down by rho g 0.1 m over its top,
-// and evenly from both sides. Measured (dx = 0.02 m, 0.2-0.3 s): -59.03 N against -58.86 N, sideways
+// and evenly from both sides. Measured (dx = 0.02 m, 0.2-0.3 s): -59.23 N against -58.86 N, sideways
 // below 0.05 N.
 TEST_CASE("a fixed pier standing in still water is pressed down by the water over it", "[obstacles]") {
   const std::string text = R"(
