@@ -12,7 +12,6 @@
 #include "shape_spec.hpp"
 #include "triangle_mesh.hpp"
 #include "tank.hpp"
-#include "time_step.hpp"
 
 namespace flotsam {
 
@@ -46,15 +45,8 @@ double body_particles(const Scene& s, const BodySpec& b, double dx, double suppo
   return solved_in_projection(s, b) ? outer : outer - inner;
 }
 
-// The fewest steps a run can take: every step is within the body-force and viscous limits and the cap,
-// whatever the flow's speed (fluid/time_step.hpp).
-double least_steps(const Scene& s) {
-  double g = 0;
-  for (double c : s.gravity) g += c * c;
-  const double h = s.fluid.smoothing_ratio * s.fluid.spacing;
-  const double longest = isph_time_step({s.time.cfl, s.time.max_dt}, h, 0, s.fluid.viscosity, std::sqrt(g));
-  return std::floor(s.time.end / longest);
-}
+// The fewest steps a run can take, each of the longest the scene allows.
+double least_steps(const Scene& s) { return std::floor(s.time.end / longest_step(s)); }
 }  // namespace
 
 double least_frames(const Scene& s) {

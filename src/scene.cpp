@@ -719,8 +719,7 @@ void read_gravity(const Context& c, Map& top, Scene& s) {
   s.gravity = vector(top, "gravity", dim, "the gravity vector (m/s^2)",
                      dim == 2 ? std::vector<double>{0, -9.81} : std::vector<double>{0, 0, -9.81});
   s.where["gravity"] = location(c, top.node()["gravity"], "gravity");
-  if (const double g = std::sqrt(std::inner_product(s.gravity.begin(), s.gravity.end(), s.gravity.begin(), 0.0));
-      g < 9.7 || g > 9.9)  // Earth's is 9.78 to 9.83 m/s^2
+  if (const double g = gravity_magnitude(s); g < 9.7 || g > 9.9)  // Earth's is 9.78 to 9.83 m/s^2
     s.warnings.push_back(fmt::format("{}: gravity: |g| = {:.4g} m/s^2, where Earth's is 9.78 to 9.83 m/s^2{}; ignore this "
                                      "if it is meant",
                                      s.where["gravity"], g, g == 0 ? " (the water will not settle)" : ""));
@@ -731,9 +730,7 @@ void read_gravity(const Context& c, Map& top, Scene& s) {
 double step_cap(const Context& c, Map& time, const Scene& s) {
   if (!(time.has("max_dt") && time["max_dt"].IsScalar() && time["max_dt"].Scalar() == "none"))
     return number(time, "max_dt", "the largest time step (s), or none", positive, 1e-3);
-  double g = 0;
-  for (double component : s.gravity) g += component * component;
-  if (g == 0 && s.fluid.viscosity == 0)
+  if (gravity_magnitude(s) == 0 && s.fluid.viscosity == 0)
     fail(c, time["max_dt"], "time.max_dt",
          "none needs gravity or viscosity: without either nothing bounds a step taken at rest; give a number of seconds");
   return std::numeric_limits<double>::infinity();
@@ -742,9 +739,8 @@ double step_cap(const Context& c, Map& time, const Scene& s) {
 // A scene whose body-force or viscous limit alone holds every step below the run's floor (1e-9 of its
 // length, Simulation::require_step) is refused before it is built, at the key that sets the limit.
 void refuse_collapsed_step(const Context& c, Map& top, const Scene& s) {
-  const double g = std::sqrt(std::inner_product(s.gravity.begin(), s.gravity.end(), s.gravity.begin(), 0.0));
-  const double h = s.fluid.smoothing_ratio * s.fluid.spacing, nu = s.fluid.viscosity;
-  const double longest = isph_time_step({s.time.cfl, s.time.max_dt}, h, 0, nu, g);
+  const double g = gravity_magnitude(s), h = s.fluid.smoothing_ratio * s.fluid.spacing;
+  const double longest = longest_step(s);
   if (longest >= 1e-9 * s.time.end) return;
   const bool by_gravity = g > 0 && 0.25 * std::sqrt(h / g) <= longest * (1 + 1e-12);
   fail(c, by_gravity ? top.node()["gravity"] : top.node()["fluid"]["viscosity"], by_gravity ? "gravity" : "fluid.viscosity",
@@ -1551,6 +1547,15 @@ void emit_health_and_output(YAML::Emitter& e, const Scene& s) {
 }
 
 }  // namespace
+
+double gravity_magnitude(const Scene& s) {
+  return std::sqrt(std::inner_product(s.gravity.begin(), s.gravity.end(), s.gravity.begin(), 0.0));
+}
+
+double longest_step(const Scene& s) {
+  return isph_time_step({s.time.cfl, s.time.max_dt}, s.fluid.smoothing_ratio * s.fluid.spacing, 0, s.fluid.viscosity,
+                        gravity_magnitude(s));
+}
 
 std::string to_yaml(const Scene& s) {
   YAML::Emitter e;

@@ -281,6 +281,12 @@ struct Scene {
   } output;
 };
 
+// |gravity|, m/s^2.
+double gravity_magnitude(const Scene& s);
+// The longest step the scene allows whatever the flow's speed: its cap and the body-force and viscous
+// limits (fluid/time_step.hpp).
+double longest_step(const Scene& s);
+
 // Wall names per dimension, in the order low/high of each axis.
 const std::vector<std::string>& wall_names(int dimension);
 
