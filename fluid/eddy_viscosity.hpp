@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "gradient_correction.hpp"
 #include "kernel_pairs.hpp"
 #include "parallel.hpp"
 #include "particles.hpp"
@@ -22,7 +23,7 @@ namespace flotsam {
 // Fills nu_t (m^2/s) for every particle (0 for walls and owned particles) and returns its largest value.
 template <int Dim>
 double smagorinsky_viscosity(const Particles<Dim>& p, const KernelPairs<Dim>& pairs,
-                             const std::vector<Eigen::Matrix<double, Dim, Dim>>& correction, double cs, double dx,
+                             const std::vector<GradientCorrection<Dim>>& correction, double cs, double dx,
                              std::vector<double>& nu_t) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   nu_t.resize(n);
@@ -32,10 +33,10 @@ double smagorinsky_viscosity(const Particles<Dim>& p, const KernelPairs<Dim>& pa
     if (p.kind[i] != ParticleKind::water) return 0.0;
     Eigen::Matrix<double, Dim, Dim> grad_u = Eigen::Matrix<double, Dim, Dim>::Zero();
     const Vec<Dim>& ui = p.velocity[i];
-    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double F, double) {
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double F) {
       add_outer_product(grad_u, 1.0, Vec<Dim>(p.velocity[j] - ui), Vec<Dim>(F * xij));
     });
-    grad_u = p.volume * grad_u * correction[i].transpose();  // row a: grad of u_a, corrected
+    grad_u = p.volume * grad_u * correction[i].matrix();  // row a: grad of u_a, corrected
     const Eigen::Matrix<double, Dim, Dim> S = 0.5 * (grad_u + grad_u.transpose());
     nu_t[i] = l2 * std::sqrt(2.0 * S.squaredNorm());
     return nu_t[i];

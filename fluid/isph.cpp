@@ -89,8 +89,9 @@ void Isph<Dim>::predictor(double dt) {
     for_each_neighbourhood(n, [&](std::ptrdiff_t j) {
       viscous_reaction_[j] = Vec<Dim>::Zero();
       if (p_.kind[j] != ParticleKind::boundary) return;
-      for_each_pair(p_, pairs_, j, [&](std::uint32_t i, const Vec<Dim>&, double, double, double lap) {
+      for_each_pair(p_, pairs_, j, [&](std::uint32_t i, const Vec<Dim>& xji, double F) {
         if (p_.kind[i] != ParticleKind::water) return;
+        const double lap = pairs_.laplacian(xji, F);
         const double nu = pair_viscosity(p_, par_.nu, eddy(), i, j);  // as i saw it
         viscous_reaction_[j] -= m * nu * lap * (p_.velocity[j] - p_.velocity[i]);
       });
@@ -141,7 +142,7 @@ void Isph<Dim>::pressure_acceleration() {
   for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
     if (is_fluid(p_.kind[i]))  // applied in advance(); a solid's particle: over its own density
       pressure_acceleration_[i] =
-          -pressure_gradient(p_, pairs_, kernel_, correction_[i], i, water_only_[i]) / p_.material_density[i];
+          -pressure_gradient(p_, pairs_, kernel_, correction_[i].matrix(), i, water_only_[i]) / p_.material_density[i];
   });
   pressure_reactions();
 }
@@ -161,7 +162,7 @@ void Isph<Dim>::pressure_reactions() {
       reaction_owner_[j] = p_.kind[j] == ParticleKind::boundary ? p_.owner[j] : -1;  // not a passive solid's
       if (p_.kind[j] != ParticleKind::boundary) return;
       const double Pj = p_.pressure[j];
-      for_each_pair(p_, pairs_, j, [&](std::uint32_t i, const Vec<Dim>& xji, double, double F, double) {
+      for_each_pair(p_, pairs_, j, [&](std::uint32_t i, const Vec<Dim>& xji, double F) {
         if (p_.kind[i] != ParticleKind::water) return;
         reaction_[j] -= m * c * (p_.pressure[i] + Pj) * F * xji;
       });

@@ -108,7 +108,7 @@ class Isph {
   std::size_t solves_ = 0, coarse_fallbacks_ = 0;
   ParticleShifting<Dim> shifting_;
   ParticleCollisions<Dim> collisions_;
-  std::vector<Eigen::Matrix<double, Dim, Dim>> correction_;  // of the pressure gradient, per particle
+  std::vector<GradientCorrection<Dim>> correction_;  // of the pressure gradient, per particle
   std::vector<std::uint8_t> water_only_;  // per particle: all its neighbours are water (summation_density)
   std::vector<Vec<Dim>> reaction_, viscous_reaction_, pressure_acceleration_;
   std::vector<std::int32_t> reaction_owner_;

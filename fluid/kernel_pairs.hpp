@@ -1,11 +1,12 @@
-// The pairs strictly inside the kernel support at the current positions, each with its kernel value
-// W(r), F(r) = (dW/dr) / r and the Laplacian weight, evaluated once per step from the distance in double
-// and held in single precision (16 bytes a pair, not 28; the sums over them stay in double). The
-// incompressible step reads them in some ten passes between the summation density and the corrector,
-// over unchanged positions; computed in every pass, the square root and the two divisions of a pair
-// bounded those passes (the divider, not memory, was their limit in 3D). The Verlet list keeps its skin
-// for the next steps.
+// The pairs strictly inside the kernel support at the current positions, each with F(r) = (dW/dr) / r
+// evaluated once per step from the distance in double and held in single precision: 8 bytes a pair,
+// packed without room for the list's candidates outside the support. The incompressible step reads
+// them in some ten passes between the summation density and the corrector, over unchanged positions;
+// F is the term that needs the square root and a division. The Laplacian weight is recomputed from F
+// and r^2 (one division), W from r in the two passes that need it (docs/performance.md, "Memory").
+// The Verlet list keeps its skin for the next steps.
 #pragma once
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -15,37 +16,46 @@
 
 namespace flotsam {
 
+// Laplacian pair weight (Morris et al. 1997; Cummins & Rudman 1999):
+// lap(phi)_i = sum_j a_ij (phi_j - phi_i), a_ij = -2 V F(r) r^2 / (r^2 + eta^2) >= 0, eta = 0.1 h.
+template <int Dim>
+inline double laplacian_weight(const Kernel<Dim>& k, double volume, double r2, double F) {
+  const double eta2 = 0.01 * k.h() * k.h();
+  return -2.0 * volume * F * r2 / (r2 + eta2);
+}
+
 template <int Dim>
 class KernelPairs {
  public:
   // From the neighbour list's candidates, for every particle that has a list (all of them).
   void build(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k);
 
-  std::size_t capacity() const { return capacity_; }  // no particle has more pairs (the list's bound)
   std::size_t begin(std::size_t i) const { return start_[i]; }
-  std::size_t end(std::size_t i) const { return start_[i] + count_[i]; }
+  std::size_t end(std::size_t i) const { return start_[i + 1]; }
   std::uint32_t neighbour(std::size_t c) const { return j_[c]; }
-  double W(std::size_t c) const { return W_[c]; }
   double F(std::size_t c) const { return F_[c]; }
-  double laplacian(std::size_t c) const { return lap_[c]; }  // laplacian_weight(k, V, r) of sph.hpp
-  std::size_t bytes() const { return held_bytes(start_, count_, j_, W_, F_, lap_); }
+  // W and the Laplacian weight of a pair from its x_ij (and its F)
+  double W(const Vec<Dim>& xij) const { return kernel_.W(std::sqrt(xij.squaredNorm())); }
+  double laplacian(const Vec<Dim>& xij, double F) const { return laplacian_weight(kernel_, volume_, xij.squaredNorm(), F); }
+  std::size_t bytes() const { return held_bytes(start_, j_, F_); }
 
  private:
-  std::size_t capacity_ = 0;
-  std::vector<std::size_t> start_;  // per particle: its first pair; room for all its candidates
-  std::vector<std::uint32_t> count_, j_;
-  std::vector<float> W_, F_, lap_;
+  Kernel<Dim> kernel_{KernelType::cubic_spline, 1.0};  // the build's
+  double volume_ = 0;
+  std::vector<std::size_t> start_;  // per particle: its first pair; start_[n]: all pairs
+  std::vector<std::uint32_t> j_;
+  std::vector<float> F_;
 };
 
-// Calls f(j, x_ij, W, F, lap) for every neighbour j of i strictly inside the kernel support. x_ij from
-// the positions, which must be those the pairs were built at.
+// Calls f(j, x_ij, F) for every neighbour j of i strictly inside the kernel support. x_ij from the
+// positions, which must be those the pairs were built at.
 template <int Dim, class Fn>
 inline void for_each_pair(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, std::size_t i, Fn&& f) {
   const Vec<Dim>& xi = p.position[i];
   for (std::size_t c = pairs.begin(i), e = pairs.end(i); c < e; ++c) {
     const std::uint32_t j = pairs.neighbour(c);
     const Vec<Dim> xij = xi - p.position[j];
-    f(j, xij, pairs.W(c), pairs.F(c), pairs.laplacian(c));
+    f(j, xij, pairs.F(c));
   }
 }
 

@@ -99,6 +99,20 @@ std::size_t count_over_neighbourhoods(std::ptrdiff_t n, F&& f) {
   return c;
 }
 
+// The sum of f(i, t) (a count) over i in [0, n), the work varying from one to the next; t is the thread
+// that runs i (0 .. threads() - 1), for results kept per thread.
+template <class F>
+std::size_t count_over_neighbourhoods_by_thread(std::ptrdiff_t n, F&& f) {
+  std::size_t c = 0;
+#pragma omp parallel reduction(+ : c)
+  {
+    const int t = omp_get_thread_num();
+#pragma omp for schedule(dynamic, 256)
+    for (std::ptrdiff_t i = 0; i < n; ++i) c += f(i, t);
+  }
+  return c;
+}
+
 // The largest of start and every f(i), i in [0, n); f(i) gives start for an i that does not count.
 template <class F>
 double max_over_particles(std::ptrdiff_t n, double start, F&& f) {

@@ -23,10 +23,19 @@ class ParticleCollisions {
   // energy only lost). Returns the number of pairs.
   std::size_t apply(Particles<Dim>& p, const NeighbourList<Dim>& nl, const std::vector<std::uint16_t>& fluid_count,
                     int trapped, double distance);
-  std::size_t bytes() const { return held_bytes(move_, kick_); }
+  std::size_t bytes() const {
+    std::size_t s = 0;
+    for (const auto& met : met_) s += held_bytes(met);
+    return s;
+  }
 
  private:
-  std::vector<Vec<Dim>> move_, kick_;  // per particle: position and velocity increments
+  struct Increment {
+    std::uint32_t i;
+    Vec<Dim> move, kick;  // of position and velocity
+  };
+  // per thread: the particles it found in pairs (few: the rest have no increment), kept between steps
+  std::vector<std::vector<Increment>> met_;
 };
 
 }  // namespace flotsam

@@ -58,13 +58,13 @@ void ParticleShifting<Dim>::apply(Particles<Dim>& p, const NeighbourList<Dim>& n
     }
     const double len = dr.norm();
     if (len > cap) dr *= cap / len;
-    shift_[i] = dr;
+    shift_[i] = dr.template cast<float>();
     p.acceleration[i] = grad_u * dr;  // scratch: the velocity increment
   });
   for_each_particle(n, [&](std::ptrdiff_t i) {
     if (p.kind[i] != ParticleKind::water || shift_[i].squaredNorm() == 0) return;
     p.velocity[i] += p.acceleration[i];
-    p.position[i] += shift_[i];
+    p.position[i] += shift_[i].template cast<double>();
   });
 }
 

@@ -30,7 +30,7 @@ class ParticleShifting {
 
  private:
   ShiftingParameters par_;
-  std::vector<Vec<Dim>> shift_;
+  std::vector<Eigen::Matrix<float, Dim, 1>> shift_;  // single precision: rounded by 6e-8 of itself
   std::vector<std::uint8_t> near_surface_;
 };
 

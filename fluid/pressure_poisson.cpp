@@ -29,7 +29,7 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (!is_fluid(p.kind[i])) continue;
-    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>&, double, double, double) {
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>&, double) {
       if (!is_fluid(p.kind[j]) && p.pressure_coupled(i, j)) std::atomic_ref<std::int32_t>(row_of_[j]).store(0, std::memory_order_relaxed);
     });
   }
@@ -64,12 +64,12 @@ void PressurePoisson<Dim>::assemble(const Particles<Dim>& p, const KernelPairs<D
     const std::size_t o = A_.start[row];
     const Vec<Dim> wall_g = water ? Vec<Dim>::Zero() : Vec<Dim>(gravity - p.acceleration[i]);
     const Vec<Dim> n_w = p.normal[i];
-    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double F, double lap) {
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double F) {
       if (!p.pressure_coupled(i, j)) return;  // a rigid particle meets walls and other owners through its owner's contacts
       const bool water_j = is_fluid(p.kind[j]);
       by_boundary = by_boundary || p.kind[j] == ParticleKind::boundary;
       if (!water && !water_j) return;  // a wall row averages over water only
-      const double a = coefficient(p, i, j, lap, rho0);
+      const double a = coefficient(p, i, j, pairs.laplacian(xij, F), rho0);
       diag += a;
       if (water) {
         // a boundary moves the water with it: its particles' velocities take part in the divergence
@@ -134,9 +134,9 @@ void PressurePoisson<Dim>::update_moving_rows(const Particles<Dim>& p, const Ker
     // as in assemble(): the hydrostatic term with the boundary's acceleration, and the free-surface neighbours
     const Vec<Dim> wall_g = gravity - p.acceleration[i];
     double b = 0;
-    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double, double lap) {
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double F) {
       if (!is_fluid(p.kind[j]) || !p.pressure_coupled(i, j)) return;
-      const double a = coefficient(p, i, j, lap, rho0);
+      const double a = coefficient(p, i, j, pairs.laplacian(xij, F), rho0);
       b += p.material_density[j] * a * wall_g.dot(xij);
       if (row_of_[j] < 0) b += a * p.pressure[j];
     });
@@ -223,14 +223,14 @@ void PressurePoisson<Dim>::pin_floating_components(const Particles<Dim>& p) {
 template <int Dim>
 void PressurePoisson<Dim>::set_free_surface_pressure(Particles<Dim>& p, const KernelPairs<Dim>& pairs,
                                                      const Kernel<Dim>& k,
-                                                     const std::vector<Eigen::Matrix<double, Dim, Dim>>& correction,
+                                                     const std::vector<GradientCorrection<Dim>>& correction,
                                                      double dx) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
   surface_pressure_.resize(n);
 #pragma omp parallel for schedule(dynamic, 256)
   for (std::ptrdiff_t i = 0; i < n; ++i) {
     if (is_fluid(p.kind[i]) && p.free_surface[i])  // the corrector's gradient
-      surface_pressure_[i] = 0.5 * dx * pressure_gradient(p, pairs, k, correction[i], i, false).norm();  // no fit
+      surface_pressure_[i] = 0.5 * dx * pressure_gradient(p, pairs, k, correction[i].matrix(), i, false).norm();  // no fit
   }
 #pragma omp parallel for schedule(static)
   for (std::ptrdiff_t i = 0; i < n; ++i)

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "kernel.hpp"
+#include "gradient_correction.hpp"
 #include "kernel_pairs.hpp"
 #include "particles.hpp"
 #include "system_matrix.hpp"
@@ -44,7 +45,7 @@ class PressurePoisson {
   // the particles carry from the last step: the surface is an isobar, so grad P is along its normal, and
   // water in free fall (grad P = 0) keeps P = 0. Call before assemble(), once per step.
   void set_free_surface_pressure(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const Kernel<Dim>& k,
-                                 const std::vector<Eigen::Matrix<double, Dim, Dim>>& correction, double dx);
+                                 const std::vector<GradientCorrection<Dim>>& correction, double dx);
   // The right-hand side of the boundary rows again, for their owners' new trial accelerations (the matrix
   // depends on the positions only: repeated solves of one step reuse it, and its preconditioner).
   void update_moving_rows(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, double rho0,

@@ -8,6 +8,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "gradient_correction.hpp"
 #include "kernel.hpp"
 #include "parallel.hpp"
 #include "kernel_pairs.hpp"
@@ -27,19 +28,6 @@ inline void for_each_neighbour(const Particles<Dim>& p, const NeighbourList<Dim>
     const double r2 = xij.squaredNorm();
     if (r2 < s2) f(j, xij, std::sqrt(r2));
   }
-}
-
-// Laplacian pair weight (Morris et al. 1997; Cummins & Rudman 1999):
-// lap(phi)_i = sum_j a_ij (phi_j - phi_i), a_ij = -2 V F(r) r^2 / (r^2 + eta^2) >= 0, eta = 0.1 h.
-// With F = F(r) at hand (KernelPairs keeps both).
-template <int Dim>
-inline double laplacian_weight(const Kernel<Dim>& k, double volume, double r, double F) {
-  const double eta2 = 0.01 * k.h() * k.h();
-  return -2.0 * volume * F * r * r / (r * r + eta2);
-}
-template <int Dim>
-inline double laplacian_weight(const Kernel<Dim>& k, double volume, double r) {
-  return laplacian_weight(k, volume, r, k.F(r));
 }
 
 // The pair weight of the variable-density pressure Laplacian rho0 div(grad P / rho): 2 rho0 / (rho_i + rho_j)
@@ -83,7 +71,7 @@ Eigen::Matrix<double, Dim, Dim> correction_of(const Eigen::Matrix<double, Dim, D
 template <int Dim>
 void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const Kernel<Dim>& k,
                        std::vector<std::uint16_t>* fluid_count = nullptr,
-                       std::vector<Eigen::Matrix<double, Dim, Dim>>* correction = nullptr,
+                       std::vector<GradientCorrection<Dim>>* correction = nullptr,
                        std::vector<std::uint8_t>* water_only = nullptr) {
   using M = Eigen::Matrix<double, Dim, Dim>;
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
@@ -93,7 +81,7 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
   if (water_only) water_only->resize(p.size());
   for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
     if (!is_fluid(p.kind[i])) {
-      if (correction) (*correction)[i] = M::Identity();
+      if (correction) (*correction)[i] = GradientCorrection<Dim>(M::Identity());
       if (water_only) (*water_only)[i] = 0;
       return;
     }
@@ -103,7 +91,8 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
     constexpr std::int64_t none = -2;  // solids: an owner's index, or -1 for the tank's walls
     std::int64_t solid = none, owner = none;  // owner: the same, over owners solved as fluid too
     bool between = false, in_gap = false, by_fluid_solid = false, water = true;
-    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double W, double F, double) {
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double F) {
+      const double W = pairs.W(xij);
       sum += W;
       // a rigid particle's gradient is over what it meets in the projection (pressure_gradient): so is its correction
       const bool meets = p.kind[i] != ParticleKind::rigid || p.pressure_coupled(i, j);
@@ -137,7 +126,7 @@ void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const K
     p.density[i] = p.mass * sum;
     if (correction) {
       mirror_lower(m);
-      (*correction)[i] = correction_of<Dim>(m);
+      (*correction)[i] = GradientCorrection<Dim>(correction_of<Dim>(m));
     }
     if (water_only) (*water_only)[i] = water;
     if (fluid_count) (*fluid_count)[i] = between ? static_cast<std::uint16_t>(std::min(fluid, 65535u)) : 65535;
@@ -210,8 +199,9 @@ void viscous_and_gravity(Particles<Dim>& p, const KernelPairs<Dim>& pairs, doubl
     Vec<Dim> lap = Vec<Dim>::Zero();
     const Vec<Dim>& ui = p.velocity[i];
     const bool rigid = p.kind[i] == ParticleKind::rigid;
-    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>&, double, double, double a) {
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double F) {
       if (rigid && !p.pressure_coupled(i, j)) return;
+      const double a = pairs.laplacian(xij, F);
       lap += pair_viscosity(p, nu, nu_t, i, j) * a * (p.velocity[j] - ui);
     });
     if (is_solid(p.kind[i])) lap *= p.mass / (p.volume * p.material_density[i]);  // rho0 / rho_s
@@ -230,7 +220,7 @@ template <int Dim>
 inline double velocity_divergence(const Particles<Dim>& p, const KernelPairs<Dim>& pairs, std::size_t i,
                                   ParticleKind over) {
   double div = 0;
-  for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double, double F, double) {
+  for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double F) {
     if (p.kind[j] == over) div += divergence_term(p, i, j, xij, F);
   });
   return div;
@@ -258,12 +248,13 @@ inline Vec<Dim> pressure_gradient(const Particles<Dim>& p, const KernelPairs<Dim
   // a free-surface particle keeps its Dirichlet value, one by a wall or an owned particle its P_i: no fit to gather
   const bool fit = water_only && !p.free_surface[i];
   const bool rigid = p.kind[i] == ParticleKind::rigid;  // what it does not meet counts as at its own pressure
-  for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double w, double F, double) {
+  for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double F) {
     if (rigid && !p.pressure_coupled(i, j)) return;
     const Vec<Dim> g = F * xij;
     pressure_sum += p.pressure[j] * g;
     kernel_sum += g;
     if (!fit) return;
+    const double w = pairs.W(xij);
     V1 v;
     v[0] = 1;
     v.template tail<Dim>() = -xij;

@@ -24,7 +24,7 @@ void check_linear_field(KernelType type) {
   A(Dim - 1, 0) = 0.5;
   A(Dim - 1, Dim - 1) = -0.7;
   for (std::size_t i = 0; i < p.size(); ++i) p.velocity[i] = A * p.position[i];
-  std::vector<Mat> correction;
+  std::vector<GradientCorrection<Dim>> correction;
   summation_density(p, L.pairs, L.kernel, nullptr, &correction);  // and the gradient correction
   std::vector<double> nu_t;
   const double cs = 0.12;
@@ -39,12 +39,13 @@ void check_linear_field(KernelType type) {
     int cut = 0;
     for (int d = 0; d < Dim; ++d) cut += p.position[i][d] < reach || p.position[i][d] > size - reach;
     if (cut > 1) continue;
-    REQUIRE(nu_t[i] == Approx(expected).epsilon(1e-9));
+    // the correction is held in single precision (GradientCorrection): a float's rounding, 6e-8, a few times
+    REQUIRE(nu_t[i] == Approx(expected).epsilon(1e-6));
     ++checked, on_faces += cut;
   }
   CHECK(on_faces > 0);
   CHECK(checked > 0);
-  CHECK(largest >= expected * (1 - 1e-9));
+  CHECK(largest >= expected * (1 - 1e-6));
 }
 }  // namespace
 
@@ -62,7 +63,7 @@ TEST_CASE("the viscous term with an eddy viscosity keeps the water's momentum", 
     const Vec<2>& x = p.position[i];
     p.velocity[i] = Vec<2>(std::sin(900 * x[0] + 300 * x[1]), std::cos(700 * x[1] - 200 * x[0]));
   }
-  std::vector<Eigen::Matrix2d> correction;
+  std::vector<GradientCorrection<2>> correction;
   summation_density(p, L.pairs, L.kernel, nullptr, &correction);  // and the gradient correction
   std::vector<double> nu_t;
   const double largest = smagorinsky_viscosity(p, L.pairs, correction, 0.12, L.dx, nu_t);

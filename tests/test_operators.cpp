@@ -5,6 +5,7 @@
 #include "particle_collisions.hpp"
 #include "sph.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <vector>
@@ -85,14 +86,14 @@ void check_operators(KernelType type) {
   double lap = 0;
   const Vec<Dim> xc = p.position[c];
   for_each_neighbour(p, L.neighbours, c, [&](std::uint32_t j, const Vec<Dim>&, double r) {
-    lap += laplacian_weight(L.kernel, p.volume, r) * 0.5 * (p.position[j].squaredNorm() - xc.squaredNorm());
+    lap += laplacian_weight(L.kernel, p.volume, r * r, L.kernel.F(r)) * 0.5 * (p.position[j].squaredNorm() - xc.squaredNorm());
   });
   CHECK(lap == Approx(double(Dim)).epsilon(0.05));
 }
 
 // The kernel pairs hold what the pair loops computed for themselves: the same neighbours inside the
-// support, in the list's order, with the same r, and W(r), F(r) and the Laplacian weight rounded to single
-// precision from their double values.
+// support, in the list's order, with the same r, and F(r) rounded to single precision from its double
+// value; W and the Laplacian weight recomputed from them are the double values to a float's round-off.
 template <int Dim>
 void check_kernel_pairs() {
   Lattice<Dim> L(KernelType::cubic_spline, Dim == 2 ? 12 : 7, 0.01);
@@ -103,21 +104,26 @@ void check_kernel_pairs() {
   KernelPairs<Dim> pairs;
   pairs.build(p, L.neighbours, L.kernel);
   std::size_t total = 0, mismatched = 0;
+  double worst = 0;  // the largest relative difference of W and the Laplacian weight
   for (std::size_t i = 0; i < p.size(); ++i) {
     std::vector<std::array<double, 4>> expected, got;
     for_each_neighbour(p, L.neighbours, i, [&](std::uint32_t j, const Vec<Dim>&, double r) {
-      const auto single = [](double v) { return double(static_cast<float>(v)); };
-      expected.push_back({double(j), single(L.kernel.W(r)), single(L.kernel.F(r)),
-                          single(laplacian_weight(L.kernel, p.volume, r))});
+      expected.push_back({double(j), double(static_cast<float>(L.kernel.F(r))), L.kernel.W(r),
+                          laplacian_weight(L.kernel, p.volume, r * r, L.kernel.F(r))});
     });
-    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>&, double W, double F, double lap) {
-      got.push_back({double(j), W, F, lap});
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double F) {
+      got.push_back({double(j), F, pairs.W(xij), pairs.laplacian(xij, F)});
     });
     total += got.size();
-    mismatched += expected != got;
+    mismatched += expected.size() != got.size();
+    for (std::size_t c = 0; c < std::min(expected.size(), got.size()); ++c) {
+      mismatched += expected[c][0] != got[c][0] || expected[c][1] != got[c][1];
+      for (int v : {2, 3}) worst = std::max(worst, std::abs(got[c][v] / expected[c][v] - 1));
+    }
   }
   CHECK(total > p.size() * (Dim == 2 ? 15 : 40));  // most of the full support's 20 (2D) or 72 (3D)
   CHECK(mismatched == 0);
+  CHECK(worst < 1e-7);  // a float's half unit in the last place is 6e-8; W is computed in double
   // W_and_F, which the pairs and shifting take, is W and F to the last bit, for both kernels
   for (const KernelType type : {KernelType::cubic_spline, KernelType::wendland_c2}) {
     const Kernel<Dim> k(type, 0.013);
