@@ -270,8 +270,7 @@ void RigidBodies<Dim>::add_particles(Particles<Dim>& p, double support) {
       p.add(Vec<Dim>::Zero(), particle_kind(bodies_[k].coupling));
       p.material_density.back() = bodies_[k].solid_density;  // 0 for a Bullet body: the water's, set later
       p.owner.back() = static_cast<std::int32_t>(k);
-      p.local.back() = samples[k][s];
-      p.local_normal.back() = normals[k][s];
+      p.set_local(p.size() - 1, samples[k][s], normals[k][s]);
     }
     bodies_[k].particles = samples[k].size();
   }
@@ -404,8 +403,8 @@ void RigidBodies<Dim>::place_particles(Particles<Dim>& p) const {
     const std::int32_t b = p.owner[i];
     if (b < 0) return;
     const RigidState& s = bodies_[b].state;
-    const Vec3 r = s.orientation * to3<Dim>(p.local[i]);
-    p.normal[i] = from3<Dim>(s.orientation * to3<Dim>(p.local_normal[i]));  // outward: into the water
+    const Vec3 r = s.orientation * to3<Dim>(p.local_of(i));
+    p.normal[i] = from3<Dim>(s.orientation * to3<Dim>(p.local_normal_of(i)));  // outward: into the water
     p.position[i] = from3<Dim>(s.position + r);
     p.velocity[i] = from3<Dim>(s.velocity + s.angular_velocity.cross(r));
     p.acceleration[i] = from3<Dim>(point_acceleration(bodies_[b], r));

@@ -42,8 +42,24 @@ struct Particles {
   std::vector<ParticleKind> kind;
   std::vector<std::uint32_t> id;  // stable identity: particles are re-sorted for locality
   std::vector<std::int32_t> owner;  // boundary, solid and rigid particles: their owner's index; -1 for water and walls
-  std::vector<V> local;             // owned particles: position in the owner's frame (about its centre of mass)
-  std::vector<V> local_normal;      // owned particles: outward normal of the nearest surface, owner's frame
+  // Particles placed in a frame of their own (an owner's, about its centre of mass; a moving tank's):
+  // their place in local and local_normal, -1 for the others. Per place, not per particle: most
+  // particles (water, a fixed tank's walls) have none.
+  std::vector<std::int32_t> frame_place;
+  std::vector<V> local;         // position in the frame
+  std::vector<V> local_normal;  // outward normal of the nearest surface, in the frame
+
+  const V& local_of(std::size_t i) const { return local[frame_place[i]]; }
+  const V& local_normal_of(std::size_t i) const { return local_normal[frame_place[i]]; }
+  // Places particle i at x in its frame, with normal n there (set-up: may allocate).
+  void set_local(std::size_t i, const V& x, const V& n) {
+    if (frame_place[i] < 0) {
+      frame_place[i] = static_cast<std::int32_t>(local.size());
+      local.push_back(x), local_normal.push_back(n);
+      return;
+    }
+    local[frame_place[i]] = x, local_normal[frame_place[i]] = n;
+  }
 
   // Whether the projection couples i and j (the pressure system's pair, the pressure gradient, the
   // viscous term): always, except a rigid particle with a wall or another owner's particle: its owner's
@@ -73,8 +89,7 @@ struct Particles {
     free_surface.push_back(0);
     kind.push_back(k);
     owner.push_back(-1);
-    local.push_back(V::Zero());
-    local_normal.push_back(V::Zero());
+    frame_place.push_back(-1);
   }
 
   // Every field, in the particles' present order (the neighbour list's cells depend on it).
@@ -85,6 +100,7 @@ struct Particles {
     a.put("particles/material_density", material_density);
     a.put_integers("particles/free_surface", free_surface), a.put_integers("particles/kind", kind);
     a.put_integers("particles/id", id), a.put_integers("particles/owner", owner);
+    a.put_integers("particles/frame_place", frame_place);
     a.put("particles/local", local), a.put("particles/local_normal", local_normal);
     a.put("particles/mass", mass), a.put("particles/volume", volume);
   }
@@ -95,19 +111,24 @@ struct Particles {
     material_density = a.reals("particles/material_density");
     a.get_integers("particles/free_surface", free_surface), a.get_integers("particles/kind", kind);
     a.get_integers("particles/id", id), a.get_integers("particles/owner", owner);
+    a.get_integers("particles/frame_place", frame_place);
     a.get("particles/local", local), a.get("particles/local_normal", local_normal);
     mass = a.real("particles/mass"), volume = a.real("particles/volume");
     const std::size_t n = position.size();
     for (std::size_t m : {velocity.size(), acceleration.size(), normal.size(), pressure.size(), density.size(),
                           material_density.size(), free_surface.size(), kind.size(), id.size(), owner.size(),
-                          local.size(), local_normal.size()})
+                          frame_place.size()})
       if (m != n) throw std::runtime_error("checkpoint: the particles' fields are of different lengths");
+    const std::int64_t places = static_cast<std::int64_t>(local.size());
+    for (std::int32_t k : frame_place)
+      if (k >= places || local_normal.size() != local.size())
+        throw std::runtime_error("checkpoint: a particle's place in its frame is not among the places held");
   }
 
   // The fields and the reordering's scratch, in bytes.
   std::size_t bytes() const {
     return held_bytes(position, velocity, acceleration, normal, pressure, density, material_density, free_surface, kind,
-                      id, owner, local, local_normal) +
+                      id, owner, frame_place, local, local_normal) +
            held_bytes(scratch_vec_, scratch_double_, scratch_u8_, scratch_kind_, scratch_u32_, scratch_i32_);
   }
 
@@ -131,8 +152,7 @@ struct Particles {
     permute(kind, order, scratch_kind_);
     permute(id, order, scratch_u32_);
     permute(owner, order, scratch_i32_);
-    permute(local, order, scratch_vec_);
-    permute(local_normal, order, scratch_vec_);
+    permute(frame_place, order, scratch_i32_);
   }
 
   // Removes the particles for which drop(i) is true, keeping the others in their order; the ids of those
@@ -166,7 +186,7 @@ struct Particles {
       field.swap(out);
     };
     take(position), take(velocity), take(acceleration), take(normal), take(pressure), take(density), take(material_density);
-    take(free_surface), take(kind), take(owner), take(local), take(local_normal);
+    take(free_surface), take(kind), take(owner), take(frame_place);  // the places of those dropped stay unused
     id.resize(order.size());
     for (std::size_t i = 0; i < order.size(); ++i) id[i] = static_cast<std::uint32_t>(i);
   }

@@ -109,9 +109,9 @@ class TankMotion {
     const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
     for_each_particle(n, [&](std::ptrdiff_t i) {
       if (p.kind[i] != ParticleKind::wall) return;
-      p.position[i] = at.to_world(p.local[i]);
-      p.normal[i] = at.R * p.local_normal[i];
-      const Eigen::Vector3d r = Rr * to3(p.local[i] - pivot_);
+      p.position[i] = at.to_world(p.local_of(i));
+      p.normal[i] = at.R * p.local_normal_of(i);
+      const Eigen::Vector3d r = Rr * to3(p.local_of(i) - pivot_);
       p.velocity[i] = rate.d1 + w.cross(r).template head<Dim>();
       p.acceleration[i] = rate.d2 + (wdot.cross(r) + w.cross(w.cross(r))).template head<Dim>();
     });

@@ -140,10 +140,7 @@ void Simulation<Dim>::add_bodies(const Tank<Dim>& tank) {
 template <int Dim>
 void Simulation<Dim>::place_moving_walls() {
   for (std::size_t i = 0; i < particles_.size(); ++i)
-    if (particles_.kind[i] == ParticleKind::wall) {
-      particles_.local[i] = particles_.position[i];
-      particles_.local_normal[i] = particles_.normal[i];
-    }
+    if (particles_.kind[i] == ParticleKind::wall) particles_.set_local(i, particles_.position[i], particles_.normal[i]);
   tank_motion_.place_walls(particles_, 0.0, 0.0);
   if (bodies_) {  // Bullet's slabs where the tank stands at t = 0, with no velocity from getting there
     const auto f = tank_motion_.frame(0.0);

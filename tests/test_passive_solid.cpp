@@ -151,7 +151,7 @@ bodies:
   double drift = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == ParticleKind::solid)
-      drift = std::max(drift, (p.position[i] - (b.state.position + b.state.orientation * p.local[i])).norm());
+      drift = std::max(drift, (p.position[i] - (b.state.position + b.state.orientation * p.local_of(i))).norm());
   CHECK(drift < 1e-12);
 }
 

@@ -49,8 +49,7 @@ Particles<2> some_walls() {
   Particles<2> p;
   for (const auto& x : {Vec<2>(0, 0), Vec<2>(0.3, -0.02), Vec<2>(0.61, 0.4), Vec<2>(-0.01, 0.25)}) {
     p.add(x, ParticleKind::wall, Vec<2>::Zero(), Vec<2>(1, 0));
-    p.local.back() = x;
-    p.local_normal.back() = Vec<2>(1, 0);
+    p.set_local(p.size() - 1, x, Vec<2>(1, 0));
   }
   p.add(Vec<2>(0.2, 0.1), ParticleKind::water);  // water is not the walls' to move
   return p;
@@ -68,7 +67,7 @@ void check_kinematics(const TankMotion<2>& motion) {
     const Vec<2> a = (after.position[i] - 2 * p.position[i] + before.position[i]) / (h * h);
     CHECK((p.velocity[i] - v).norm() < 1e-6);
     CHECK((p.acceleration[i] - a).norm() < 1e-4);
-    CHECK((motion.frame(t).to_rest(p.position[i]) - p.local[i]).norm() < 1e-14);
+    CHECK((motion.frame(t).to_rest(p.position[i]) - p.local_of(i)).norm() < 1e-14);
   }
   CHECK(p.position.back() == Vec<2>(0.2, 0.1));
 }
@@ -135,7 +134,7 @@ TEST_CASE("a rotation read from a table turns the tank as the table says", "[tan
   const auto& p = sim.particles();
   double worst = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] == ParticleKind::wall) worst = std::max(worst, (p.position[i] - frame.to_world(p.local[i])).norm());
+    if (p.kind[i] == ParticleKind::wall) worst = std::max(worst, (p.position[i] - frame.to_world(p.local_of(i))).norm());
   INFO("t = " << sim.time() << " s: walls within " << worst << " m of the exact turn");
   CHECK(worst < 1e-7);
 }
@@ -341,8 +340,7 @@ TEST_CASE("a 3D tank rolling about a tilted axis moves its walls consistently", 
   Particles<3> p;
   for (const auto& x : {Vec<3>(0, 0, 0), Vec<3>(0.4, 0.3, 0.1), Vec<3>(-0.01, 0.2, 0.35)}) {
     p.add(x, ParticleKind::wall, Vec<3>::Zero(), Vec<3>(0, 0, 1));
-    p.local.back() = x;
-    p.local_normal.back() = Vec<3>(0, 0, 1);
+    p.set_local(p.size() - 1, x, Vec<3>(0, 0, 1));
   }
   Particles<3> before = p, after = p;
   const double t = 0.61, h = 1e-4;
@@ -353,7 +351,7 @@ TEST_CASE("a 3D tank rolling about a tilted axis moves its walls consistently", 
   for (std::size_t i = 0; i < p.size(); ++i) {
     CHECK((p.velocity[i] - (after.position[i] - before.position[i]) / (2 * h)).norm() < 1e-6);
     CHECK((p.acceleration[i] - (after.position[i] - 2 * p.position[i] + before.position[i]) / (h * h)).norm() < 1e-4);
-    CHECK((frame.to_rest(p.position[i]) - p.local[i]).norm() < 1e-14);
+    CHECK((frame.to_rest(p.position[i]) - p.local_of(i)).norm() < 1e-14);
     CHECK((p.normal[i] - frame.R * Vec<3>(0, 0, 1)).norm() < 1e-14);
   }
 }

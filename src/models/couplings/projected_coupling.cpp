@@ -23,7 +23,7 @@ void ProjectedCoupling<Dim>::gather_wrench(double dt) {
     if (p.kind[i] != ParticleKind::rigid) return;
     const std::int32_t b = p.owner[i];
     const RigidState& s = bodies.bodies()[b].state;  // at the start of the step: Bullet has not stepped yet
-    const Vec3 r = s.orientation * to3<Dim>(p.local[i]);
+    const Vec3 r = s.orientation * to3<Dim>(p.local_of(i));
     const Vec3 a = (to3<Dim>(p.velocity[i]) - s.velocity - s.angular_velocity.cross(r)) * inv_dt - g;
     partial_force_[t * nb + b] += a;
     partial_torque_[t * nb + b] += r.cross(a);
