@@ -21,7 +21,8 @@ namespace {
 // wall only its share of them (a tank's walls are most of its particles, its water most of its bytes).
 double particle_bytes(const Scene& s, const RunSize& r) {
   if (s.fluid.model == FluidModel::wcsph) return 700.0 * r.particles();
-  return (s.dimension == 2 ? 1500.0 : 4000.0) * (r.water + r.body) + 500.0 * r.wall;
+  if (s.dimension == 2) return 1500.0 * (r.water + r.body) + 500.0 * r.wall;
+  return 3300.0 * (r.water + r.body) + 300.0 * r.wall;
 }
 constexpr double program_bytes = 40e6;  // the program and its libraries, no particles
 

@@ -42,9 +42,9 @@ TEST_CASE("a scene larger than the memory is refused with the spacing that fits"
   const Scene s = load_scene(std::string(FLOTSAM_SOURCE_DIR) + "/scenes/dam_break_3d.yaml");
   const RunSize r = estimate_run_size(s);
   CHECK_NOTHROW(require_memory(s, r, 2 * r.memory));
-  // half the memory (a quarter is about the program's own 40 MB): the spacing that fits takes 85-100 % of it
+  // three quarters of the memory (half is about the program's own 40 MB): the spacing that fits takes 85-100 % of it
   try {
-    require_memory(s, r, 0.5 * r.memory);
+    require_memory(s, r, 0.75 * r.memory);
     FAIL("not refused");
   } catch (const SceneError& e) {
     const std::string m = e.what();
@@ -53,7 +53,7 @@ TEST_CASE("a scene larger than the memory is refused with the spacing that fits"
     REQUIRE(at != std::string::npos);
     const double fits = std::stod(m.substr(at + 13));
     Scene bigger = load_scene(std::string(FLOTSAM_SOURCE_DIR) + "/scenes/dam_break_3d.yaml", {fmt::format("fluid.spacing={}", fits)});
-    CHECK(estimate_run_size(bigger).memory <= 0.5 * r.memory);
-    CHECK(estimate_run_size(bigger).memory >= 0.85 * 0.5 * r.memory);  // and not much less
+    CHECK(estimate_run_size(bigger).memory <= 0.75 * r.memory);
+    CHECK(estimate_run_size(bigger).memory >= 0.85 * 0.75 * r.memory);  // and not much less
   }
 }
