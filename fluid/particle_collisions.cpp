@@ -12,8 +12,8 @@ std::size_t ParticleCollisions<Dim>::apply(Particles<Dim>& p, const NeighbourLis
                                            const std::vector<std::uint16_t>& fluid_count, int trapped,
                                            double distance) {
   const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  met_.resize(threads());
-  for (auto& met : met_) met.clear();
+  found_.resize(threads());
+  for (auto& found : found_) found.clear();
   auto meets = [&](std::size_t i) {
     return p.kind[i] == ParticleKind::water && (!p.free_surface[i] || fluid_count[i] < trapped);
   };
@@ -33,11 +33,11 @@ std::size_t ParticleCollisions<Dim>::apply(Particles<Dim>& p, const NeighbourLis
       const double approach = (p.velocity[i] - p.velocity[j]).dot(e);
       if (approach < 0) kick -= 0.5 * approach * e;
     });
-    if (met > 0) met_[t].push_back({static_cast<std::uint32_t>(i), move, kick});
+    if (met > 0) found_[t].push_back({static_cast<std::uint32_t>(i), move, kick});
     return met;
   });
-  for (const auto& met : met_)
-    for (const Increment& m : met) p.position[m.i] += m.move, p.velocity[m.i] += m.kick;
+  for (const auto& found : found_)
+    for (const Increment& m : found) p.position[m.i] += m.move, p.velocity[m.i] += m.kick;
   return pairs / 2;
 }
 

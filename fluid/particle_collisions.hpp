@@ -25,7 +25,7 @@ class ParticleCollisions {
                     int trapped, double distance);
   std::size_t bytes() const {
     std::size_t s = 0;
-    for (const auto& met : met_) s += held_bytes(met);
+    for (const auto& found : found_) s += held_bytes(found);
     return s;
   }
 
@@ -35,7 +35,7 @@ class ParticleCollisions {
     Vec<Dim> move, kick;  // of position and velocity
   };
   // per thread: the particles it found in pairs (few: the rest have no increment), kept between steps
-  std::vector<std::vector<Increment>> met_;
+  std::vector<std::vector<Increment>> found_;
 };
 
 }  // namespace flotsam

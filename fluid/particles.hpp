@@ -120,8 +120,10 @@ struct Particles {
                           frame_place.size()})
       if (m != n) throw std::runtime_error("checkpoint: the particles' fields are of different lengths");
     const std::int64_t places = static_cast<std::int64_t>(local.size());
+    if (local_normal.size() != local.size())
+      throw std::runtime_error("checkpoint: the frames' positions and normals are of different lengths");
     for (std::int32_t k : frame_place)
-      if (k >= places || local_normal.size() != local.size())
+      if (k < -1 || k >= places)
         throw std::runtime_error("checkpoint: a particle's place in its frame is not among the places held");
   }
 

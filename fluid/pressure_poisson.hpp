@@ -24,8 +24,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "kernel.hpp"
 #include "gradient_correction.hpp"
+#include "kernel.hpp"
 #include "kernel_pairs.hpp"
 #include "particles.hpp"
 #include "system_matrix.hpp"
