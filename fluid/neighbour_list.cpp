@@ -2,6 +2,7 @@
 #include "parallel.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -138,19 +139,33 @@ std::uint32_t NeighbourList<Dim>::for_each_candidate(const Particles<Dim>& p, st
 
 template <int Dim>
 void NeighbourList<Dim>::search(const Particles<Dim>& p) {
-  // A block of particles at a time, each block's candidates packed in its own buffer, in one pass: room
-  // for the most crowded particle at every particle filled memory with the dry walls' (docs/performance.md).
-  // A buffer has the room one build needed and an eighth more; a block that outgrows it is given room and
-  // searched again, one that needs less than two thirds of it (the sort moves particles) is given less.
+  // A block of particles at a time, each block's candidates packed in its own buffer: room for the most
+  // crowded particle at every particle filled memory with the dry walls' (docs/performance.md). The
+  // water's and owners' candidates come from the cells; a wall's, water and owners only, from theirs: the
+  // distance test is symmetric, and a wall searching 5^Dim cells for the few water near it took half of
+  // the search's time for a tenth of its candidates.
   const std::size_t n = p.size(), blocks = (n + block - 1) / block;
   count_.resize(n);
   offset_.resize(n);
   blocks_.resize(blocks);
   used_.resize(blocks);
+  search_by_cells(p);
+  count_walls(p);
+  place_walls(p);
+  fill_walls(p);
+}
+
+template <int Dim>
+void NeighbourList<Dim>::search_by_cells(const Particles<Dim>& p) {
+  // A buffer has the room one build needed and an eighth more; a block that outgrows it is given room and
+  // searched again (place_walls gives it the walls' room, and less if it needs less than two thirds).
+  const std::size_t n = p.size(), blocks = blocks_.size();
   auto fill = [&](std::ptrdiff_t b) -> std::size_t {
     std::vector<std::uint32_t>& list = blocks_[b];
     std::size_t used = 0, most = 0;
     for (std::size_t i = b * block, e = std::min(n, i + block); i < e; ++i) {
+      count_[i] = 0;
+      if (p.kind[i] == ParticleKind::wall) continue;
       offset_[i] = static_cast<std::uint32_t>(used);
       count_[i] = for_each_candidate(p, static_cast<std::ptrdiff_t>(i), [&](std::uint32_t k, std::uint32_t j) {
         if (used + k < list.size()) list[used + k] = j;
@@ -163,16 +178,68 @@ void NeighbourList<Dim>::search(const Particles<Dim>& p) {
   };
   capacity_ = max_over_blocks(static_cast<std::ptrdiff_t>(blocks), fill);
   outgrown_.clear();
-  for (std::size_t b = 0; b < blocks; ++b) {
-    const std::size_t used = used_[b], room = blocks_[b].size();
-    if (used > room) outgrown_.push_back(static_cast<std::uint32_t>(b));
-    if (used > room || 3 * used < 2 * room) {
-      std::vector<std::uint32_t> resized(used + used / 8);
-      if (used <= room) std::copy_n(blocks_[b].begin(), used, resized.begin());
-      blocks_[b].swap(resized);
+  for (std::size_t b = 0; b < blocks; ++b)
+    if (used_[b] > blocks_[b].size()) {
+      outgrown_.push_back(static_cast<std::uint32_t>(b));
+      blocks_[b] = std::vector<std::uint32_t>();
+      blocks_[b].resize(used_[b] + used_[b] / 8);
     }
-  }
   max_over_blocks(static_cast<std::ptrdiff_t>(outgrown_.size()), [&](std::ptrdiff_t k) { return fill(outgrown_[k]); });
+}
+
+template <int Dim>
+void NeighbourList<Dim>::count_walls(const Particles<Dim>& p) {
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
+    if (p.kind[i] == ParticleKind::wall) return;
+    for (const std::uint32_t j : of(i))
+      if (p.kind[j] == ParticleKind::wall) std::atomic_ref<std::uint32_t>(count_[j]).fetch_add(1, std::memory_order_relaxed);
+  });
+}
+
+template <int Dim>
+void NeighbourList<Dim>::place_walls(const Particles<Dim>& p) {
+  // Each block's walls after its water and owners; the block's buffer keeps their candidates.
+  const std::size_t n = p.size();
+  const std::size_t most = max_over_blocks(static_cast<std::ptrdiff_t>(blocks_.size()), [&](std::ptrdiff_t b) {
+    std::size_t used = used_[b], most = 0;
+    for (std::size_t i = b * block, e = std::min(n, i + block); i < e; ++i)
+      if (p.kind[i] == ParticleKind::wall) {
+        offset_[i] = static_cast<std::uint32_t>(used);
+        used += count_[i];
+        most = std::max<std::size_t>(most, count_[i]);
+      }
+    std::vector<std::uint32_t>& list = blocks_[b];
+    if (used > list.size() || 3 * used < 2 * list.size()) {
+      std::vector<std::uint32_t> resized(used + used / 8);
+      std::copy_n(list.begin(), used_[b], resized.begin());
+      list.swap(resized);
+    }
+    used_[b] = used;
+    return most;
+  });
+  capacity_ = std::max(capacity_, most);
+}
+
+template <int Dim>
+void NeighbourList<Dim>::fill_walls(const Particles<Dim>& p) {
+  // Each wall's offset serves as its cursor, then goes back to its start; the candidates are sorted into
+  // the cells' order (ascending, as a search from the wall gives them), so that sums over them are the same.
+  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
+  for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
+    if (p.kind[i] == ParticleKind::wall) return;
+    for (const std::uint32_t j : of(i))
+      if (p.kind[j] == ParticleKind::wall) {
+        const std::uint32_t k = std::atomic_ref<std::uint32_t>(offset_[j]).fetch_add(1, std::memory_order_relaxed);
+        blocks_[j / block][k] = static_cast<std::uint32_t>(i);
+      }
+  });
+  for_each_neighbourhood(n, [&](std::ptrdiff_t j) {
+    if (p.kind[j] != ParticleKind::wall) return;
+    offset_[j] -= count_[j];
+    std::uint32_t* first = blocks_[j / block].data() + offset_[j];
+    std::sort(first, first + count_[j]);
+  });
 }
 
 template class NeighbourList<2>;

@@ -2,7 +2,8 @@
 // that neighbours are close in memory; the list is rebuilt only when some particle has moved more
 // than half the skin since the last build, so in between the stored pairs still contain every pair
 // closer than the kernel support. A wall particle's list holds no other wall: no term of the fluid
-// pairs two walls, and walls are most of the particles of a tank.
+// pairs two walls, and walls are most of the particles of a tank; it is gathered from the lists of the
+// water and owners near it, which the cells give. Every list is in ascending order.
 #pragma once
 #include <cstdint>
 #include <span>
@@ -45,6 +46,10 @@ class NeighbourList {
  private:
   void sort_by_cell(Particles<Dim>& p);
   void search(const Particles<Dim>& p);
+  void search_by_cells(const Particles<Dim>& p);  // the water's and owners' candidates
+  void count_walls(const Particles<Dim>& p);       // a wall's: the water and owners that have it
+  void place_walls(const Particles<Dim>& p);
+  void fill_walls(const Particles<Dim>& p);
   // Calls f(k, j) for the k-th candidate j of particle i, in the cells' order; returns their count.
   template <class Visit>
   std::uint32_t for_each_candidate(const Particles<Dim>& p, std::ptrdiff_t i, Visit&& f) const;

@@ -1,7 +1,8 @@
 // The cell list with Verlet skin finds exactly the pairs a brute-force search finds (but wall-wall
-// pairs, which no term uses), in 2D and 3D, after particles move and are re-sorted.
+// pairs, which no term uses), in 2D and 3D, after particles move and are re-sorted, each list in ascending order.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <random>
 #include <set>
 
@@ -34,6 +35,11 @@ void check_against_brute_force() {
     }
     CHECK(found == expected);
     CHECK(!expected.empty());
+    // every list in ascending order, walls' too (theirs are gathered from the water's by threads in any
+    // order): the sums over a neighbourhood do not depend on the thread count
+    bool ascending = true;
+    for (std::size_t i = 0; i < p.size(); ++i) ascending = ascending && std::is_sorted(nl.of(i).begin(), nl.of(i).end());
+    CHECK(ascending);
     // move everything a little: some moves stay within the skin, the last one forces a rebuild
     for (auto& x : p.position) x += Vec<Dim>::Constant(round == 1 ? 0.004 : 0.0015);
   }
