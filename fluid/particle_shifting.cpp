@@ -31,7 +31,9 @@ void ParticleShifting<Dim>::apply(Particles<Dim>& p, const NeighbourList<Dim>& n
     shift_[i].setZero();
     if (p.kind[i] != ParticleKind::water) return;
     const double speed = p.velocity[i].norm();
-    if (speed == 0) return;
+    // The surface zone keeps only the shift's part along the surface, whose normal -grad C / |grad C| is
+    // the shift's own direction: nothing is left, so it is not shifted (docs/methods.md, why this normal).
+    if (speed == 0 || near_surface_[i]) return;
     Vec<Dim> gradC = Vec<Dim>::Zero();
     Eigen::Matrix<double, Dim, Dim> grad_u = Eigen::Matrix<double, Dim, Dim>::Zero();
     const Vec<Dim>& ui = p.velocity[i];
@@ -45,17 +47,6 @@ void ParticleShifting<Dim>::apply(Particles<Dim>& p, const NeighbourList<Dim>& n
       if (p.kind[j] == ParticleKind::water) add_outer_product(grad_u, p.volume, Vec<Dim>(p.velocity[j] - ui), g);
     });
     Vec<Dim> dr = -par_.A * h * speed * dt * gradC;
-    if (near_surface_[i]) {
-      // free-surface normal: C falls outwards, so -grad C points out of the water. The shift is along
-      // grad C itself, so nothing is left of it here. With the normal from the plain kernel sum instead
-      // (which keeps the anti-clumping term's part along the surface) the still tank of docs/stability.md
-      // sloshed from 8 s instead of 11 s, at up to 4.9 m/s: kept as it is.
-      const double g = gradC.norm();
-      if (g > 0) {
-        const Vec<Dim> nrm = -gradC / g;
-        dr -= dr.dot(nrm) * nrm;
-      }
-    }
     const double len = dr.norm();
     if (len > cap) dr *= cap / len;
     shift_[i] = dr.template cast<float>();
