@@ -56,8 +56,9 @@ void Isph<Dim>::particle_shifting(double last_dt) {
 
 template <int Dim>
 void Isph<Dim>::density_and_free_surface() {
-  pairs_.build(p_, neighbours_, kernel_);  // the positions stay until the corrector moves the water
-  summation_density(p_, pairs_, kernel_, &fluid_count_, &correction_, &water_only_);  // and the gradient correction
+  // the pairs stay until the corrector moves the water; the summation density and the gradient correction
+  // are summed as they are found
+  pairs_.build(p_, neighbours_, kernel_, DensitySums<Dim>(p_, kernel_, &fluid_count_, &correction_, &water_only_));
   mark_free_surface(p_, par_.rho0, par_.beta, &fluid_count_, trapped_);
   ppe_.set_free_surface_pressure(p_, pairs_, kernel_, correction_, dx_);
 }

@@ -19,17 +19,16 @@ void resize_with_headroom(std::vector<T>& v, std::size_t n) {
 }  // namespace
 
 template <int Dim>
-void KernelPairs<Dim>::build(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k) {
+void KernelPairs<Dim>::count(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k) {
   kernel_ = k;
   volume_ = p.volume;
   const std::size_t n = p.size();
-  const std::ptrdiff_t count = static_cast<std::ptrdiff_t>(n);
   const double s2 = nl.support() * nl.support();
   // Counted first, then packed: a count costs a distance, and about (2/2.1)^3 = 86 % of the candidates
   // are pairs in 3D with the skin of 0.1 h.
   start_.resize(n + 1);
   start_[0] = 0;
-  for_each_neighbourhood(count, [&](std::ptrdiff_t i) {
+  for_each_neighbourhood(static_cast<std::ptrdiff_t>(n), [&](std::ptrdiff_t i) {
     const Vec<Dim>& xi = p.position[i];
     std::uint32_t c = 0;
     for (std::uint32_t j : nl.of(i)) c += (xi - p.position[j]).squaredNorm() < s2;
@@ -38,16 +37,6 @@ void KernelPairs<Dim>::build(const Particles<Dim>& p, const NeighbourList<Dim>& 
   for (std::size_t i = 0; i < n; ++i) start_[i + 1] += start_[i];
   resize_with_headroom(j_, start_[n]);
   resize_with_headroom(F_, start_[n]);
-  for_each_neighbourhood(count, [&](std::ptrdiff_t i) {
-    const Vec<Dim>& xi = p.position[i];
-    std::size_t c = start_[i];
-    for (std::uint32_t j : nl.of(i)) {  // as for_each_neighbour: the same r to the last bit
-      const double r2 = (xi - p.position[j]).squaredNorm();
-      if (r2 >= s2) continue;
-      j_[c] = j, F_[c] = static_cast<float>(k.F(std::sqrt(r2)));
-      ++c;
-    }
-  });
 }
 
 template class KernelPairs<2>;

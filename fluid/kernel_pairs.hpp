@@ -12,6 +12,7 @@
 
 #include "kernel.hpp"
 #include "neighbour_list.hpp"
+#include "parallel.hpp"
 #include "particles.hpp"
 
 namespace flotsam {
@@ -28,7 +29,14 @@ template <int Dim>
 class KernelPairs {
  public:
   // From the neighbour list's candidates, for every particle that has a list (all of them).
-  void build(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k);
+  void build(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k) {
+    build(p, nl, k, [](std::size_t) { return NoSums{}; });
+  }
+  // The same, handing each pair as it is found, with its r, to sums_of(i), an accumulator with
+  // add(j, x_ij, r, F) and finish(): a pass that needs W (the summation density) sums here, where r is
+  // at hand, instead of going over the pairs again and recomputing it.
+  template <class SumsOf>
+  void build(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k, SumsOf&& sums_of);
 
   std::size_t begin(std::size_t i) const { return start_[i]; }
   std::size_t end(std::size_t i) const { return start_[i + 1]; }
@@ -40,12 +48,39 @@ class KernelPairs {
   std::size_t bytes() const { return held_bytes(start_, j_, F_); }
 
  private:
+  struct NoSums {
+    void add(std::uint32_t, const Vec<Dim>&, double, double) {}
+    void finish() {}
+  };
+  void count(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k);  // start_, room
   Kernel<Dim> kernel_{KernelType::cubic_spline, 1.0};  // the build's
   double volume_ = 0;
   std::vector<std::size_t> start_;  // per particle: its first pair; start_[n]: all pairs
   std::vector<std::uint32_t> j_;
   std::vector<float> F_;
 };
+
+template <int Dim>
+template <class SumsOf>
+void KernelPairs<Dim>::build(const Particles<Dim>& p, const NeighbourList<Dim>& nl, const Kernel<Dim>& k, SumsOf&& sums_of) {
+  count(p, nl, k);
+  const double s2 = nl.support() * nl.support();
+  for_each_neighbourhood(static_cast<std::ptrdiff_t>(p.size()), [&](std::ptrdiff_t i) {
+    auto sums = sums_of(static_cast<std::size_t>(i));
+    const Vec<Dim>& xi = p.position[i];
+    std::size_t c = start_[i];
+    for (std::uint32_t j : nl.of(i)) {  // as for_each_neighbour and for_each_pair: the same x_ij and r to the last bit
+      const Vec<Dim> xij = xi - p.position[j];
+      const double r2 = xij.squaredNorm();
+      if (r2 >= s2) continue;
+      const double r = std::sqrt(r2);
+      j_[c] = j, F_[c] = static_cast<float>(k.F(r));
+      sums.add(j, xij, r, static_cast<double>(F_[c]));
+      ++c;
+    }
+    sums.finish();
+  });
+}
 
 // Calls f(j, x_ij, F) for every neighbour j of i strictly inside the kernel support. x_ij from the
 // positions, which must be those the pairs were built at.

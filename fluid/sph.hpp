@@ -69,67 +69,112 @@ Eigen::Matrix<double, Dim, Dim> correction_of(const Eigen::Matrix<double, Dim, D
 // (correction_of above; the identity for solids) from the same pass over the neighbours. With
 // water_only, whether all its neighbours are water (pressure_gradient's fit is for those alone).
 template <int Dim>
+class DensitySums {
+ public:
+  using M = Eigen::Matrix<double, Dim, Dim>;
+  DensitySums(Particles<Dim>& p, const Kernel<Dim>& k, std::vector<std::uint16_t>* fluid_count,
+              std::vector<GradientCorrection<Dim>>* correction, std::vector<std::uint8_t>* water_only)
+      : p_(p), k_(k), self_(k.W(0.0)), fluid_count_(fluid_count), correction_(correction), water_only_(water_only) {
+    if (fluid_count) fluid_count->resize(p.size());
+    if (correction) correction->resize(p.size());
+    if (water_only) water_only->resize(p.size());
+  }
+
+  // One particle's sums: add() each of its pairs, then finish().
+  class Of {
+   public:
+    Of(const DensitySums& s, std::size_t i) : s_(s), i_(i), fluid_i_(is_fluid(s.p_.kind[i])), sum_(s.self_), coupled_(s.self_) {}
+    void add(std::uint32_t j, const Vec<Dim>& xij, double r, double F);
+    void finish();
+
+   private:
+    static constexpr std::int64_t none = -2;  // solids: an owner's index, or -1 for the tank's walls
+    const DensitySums& s_;
+    std::size_t i_;
+    bool fluid_i_;
+    M m_ = M::Zero();
+    double sum_, coupled_;  // coupled: over what a rigid particle meets in the projection
+    unsigned fluid_ = 1;
+    std::int64_t solid_ = none, owner_ = none;  // owner: the same, over owners solved as fluid too
+    bool between_ = false, in_gap_ = false, by_fluid_solid_ = false, water_ = true;
+  };
+  Of operator()(std::size_t i) const { return Of(*this, i); }
+
+ private:
+  Particles<Dim>& p_;
+  const Kernel<Dim>& k_;
+  double self_;
+  std::vector<std::uint16_t>* fluid_count_;
+  std::vector<GradientCorrection<Dim>>* correction_;
+  std::vector<std::uint8_t>* water_only_;
+};
+
+template <int Dim>
+void DensitySums<Dim>::Of::add(std::uint32_t j, const Vec<Dim>& xij, double r, double F) {
+  if (!fluid_i_) return;
+  const Particles<Dim>& p = s_.p_;
+  const double W = s_.k_.W(r);
+  sum_ += W;
+  // a rigid particle's gradient is over what it meets in the projection (pressure_gradient): so is its correction
+  const bool meets = p.kind[i_] != ParticleKind::rigid || p.pressure_coupled(i_, j);
+  if (meets) coupled_ += W;
+  if (s_.correction_ && meets) add_symmetric_outer_product(m_, -p.volume * F, xij);
+  water_ = water_ && p.kind[j] == ParticleKind::water;
+  if (p.kind[j] != ParticleKind::water) {
+    by_fluid_solid_ = by_fluid_solid_ || is_solid(p.kind[j]);
+    const std::int64_t id = p.kind[j] == ParticleKind::wall ? -1 : p.owner[j];
+    if (owner_ == none) owner_ = id;
+    else in_gap_ = in_gap_ || id != owner_;
+  }
+  if (is_fluid(p.kind[j])) {
+    ++fluid_;
+    return;
+  }
+  const std::int64_t id = p.kind[j] == ParticleKind::wall ? -1 : p.owner[j];
+  if (solid_ == none) solid_ = id;
+  else between_ = between_ || id != solid_;
+}
+
+template <int Dim>
+void DensitySums<Dim>::Of::finish() {
+  Particles<Dim>& p = s_.p_;
+  const std::size_t i = i_;
+  if (!fluid_i_) {
+    if (s_.correction_) (*s_.correction_)[i] = GradientCorrection<Dim>(M::Identity());
+    if (s_.water_only_) (*s_.water_only_)[i] = 0;
+    return;
+  }
+  // A rigid particle's overlap with walls and other owners' particles is its owner's contact, not a
+  // compression: its density counts them only up to the reference density, beyond what the water and
+  // its own owner's particles give.
+  if (p.kind[i] == ParticleKind::rigid) sum_ = std::min(sum_, std::max(1.0 / p.volume, coupled_));
+  // Water with two solids in its support, one of them solved as fluid, is in the gap between
+  // them: what its sum gains as they close in is their contact's, not a compression of the water, so
+  // its density is at most the reference (its divergence still drives it out of the gap). Else the
+  // density term stores the squeeze as a spring that throws a landing solid back. (Between walls and
+  // shells, water with no room is the surface's: mark_free_surface.)
+  if (in_gap_ && by_fluid_solid_ && p.kind[i] == ParticleKind::water) sum_ = std::min(sum_, 1.0 / p.volume);
+  p.density[i] = p.mass * sum_;
+  if (s_.correction_) {
+    mirror_lower(m_);
+    (*s_.correction_)[i] = GradientCorrection<Dim>(correction_of<Dim>(m_));
+  }
+  if (s_.water_only_) (*s_.water_only_)[i] = water_;
+  if (s_.fluid_count_) (*s_.fluid_count_)[i] = between_ ? static_cast<std::uint16_t>(std::min(fluid_, 65535u)) : 65535;
+}
+
+// The summation density over pairs already built (KernelPairs::build can take DensitySums instead,
+// and sum while it finds the pairs).
+template <int Dim>
 void summation_density(Particles<Dim>& p, const KernelPairs<Dim>& pairs, const Kernel<Dim>& k,
                        std::vector<std::uint16_t>* fluid_count = nullptr,
                        std::vector<GradientCorrection<Dim>>* correction = nullptr,
                        std::vector<std::uint8_t>* water_only = nullptr) {
-  using M = Eigen::Matrix<double, Dim, Dim>;
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  const double self = k.W(0.0);
-  if (fluid_count) fluid_count->resize(p.size());
-  if (correction) correction->resize(p.size());
-  if (water_only) water_only->resize(p.size());
-  for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
-    if (!is_fluid(p.kind[i])) {
-      if (correction) (*correction)[i] = GradientCorrection<Dim>(M::Identity());
-      if (water_only) (*water_only)[i] = 0;
-      return;
-    }
-    M m = M::Zero();
-    double sum = self, coupled = self;  // coupled: over what a rigid particle meets in the projection
-    unsigned fluid = 1;
-    constexpr std::int64_t none = -2;  // solids: an owner's index, or -1 for the tank's walls
-    std::int64_t solid = none, owner = none;  // owner: the same, over owners solved as fluid too
-    bool between = false, in_gap = false, by_fluid_solid = false, water = true;
-    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double F) {
-      const double W = pairs.W(xij);
-      sum += W;
-      // a rigid particle's gradient is over what it meets in the projection (pressure_gradient): so is its correction
-      const bool meets = p.kind[i] != ParticleKind::rigid || p.pressure_coupled(i, j);
-      if (meets) coupled += W;
-      if (correction && meets) add_symmetric_outer_product(m, -p.volume * F, xij);
-      water = water && p.kind[j] == ParticleKind::water;
-      if (p.kind[j] != ParticleKind::water) {
-        by_fluid_solid = by_fluid_solid || is_solid(p.kind[j]);
-        const std::int64_t id = p.kind[j] == ParticleKind::wall ? -1 : p.owner[j];
-        if (owner == none) owner = id;
-        else in_gap = in_gap || id != owner;
-      }
-      if (is_fluid(p.kind[j])) {
-        ++fluid;
-        return;
-      }
-      const std::int64_t id = p.kind[j] == ParticleKind::wall ? -1 : p.owner[j];
-      if (solid == none) solid = id;
-      else between = between || id != solid;
-    });
-    // A rigid particle's overlap with walls and other owners' particles is its owner's contact, not a
-    // compression: its density counts them only up to the reference density, beyond what the water and
-    // its own owner's particles give.
-    if (p.kind[i] == ParticleKind::rigid) sum = std::min(sum, std::max(1.0 / p.volume, coupled));
-    // Water with two solids in its support, one of them solved as fluid, is in the gap between
-    // them: what its sum gains as they close in is their contact's, not a compression of the water, so
-    // its density is at most the reference (its divergence still drives it out of the gap). Else the
-    // density term stores the squeeze as a spring that throws a landing solid back. (Between walls and
-    // shells, water with no room is the surface's: mark_free_surface.)
-    if (in_gap && by_fluid_solid && p.kind[i] == ParticleKind::water) sum = std::min(sum, 1.0 / p.volume);
-    p.density[i] = p.mass * sum;
-    if (correction) {
-      mirror_lower(m);
-      (*correction)[i] = GradientCorrection<Dim>(correction_of<Dim>(m));
-    }
-    if (water_only) (*water_only)[i] = water;
-    if (fluid_count) (*fluid_count)[i] = between ? static_cast<std::uint16_t>(std::min(fluid, 65535u)) : 65535;
+  const DensitySums<Dim> sums(p, k, fluid_count, correction, water_only);
+  for_each_neighbourhood(static_cast<std::ptrdiff_t>(p.size()), [&](std::ptrdiff_t i) {
+    auto s = sums(static_cast<std::size_t>(i));
+    for_each_pair(p, pairs, i, [&](std::uint32_t j, const Vec<Dim>& xij, double F) { s.add(j, xij, std::sqrt(xij.squaredNorm()), F); });
+    s.finish();
   });
 }
 
