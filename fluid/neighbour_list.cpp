@@ -141,9 +141,8 @@ template <int Dim>
 void NeighbourList<Dim>::search(const Particles<Dim>& p) {
   // A block of particles at a time, each block's candidates packed in its own buffer: room for the most
   // crowded particle at every particle filled memory with the dry walls' (docs/performance.md). The
-  // water's and owners' candidates come from the cells; a wall's, water and owners only, from theirs: the
-  // distance test is symmetric, and a wall searching 5^Dim cells for the few water near it took half of
-  // the search's time for a tenth of its candidates.
+  // water's and owners' candidates come from the cells; a wall's, water and owners only, from theirs (the
+  // distance test is symmetric): a wall would search 5^Dim cells for the few water near it.
   const std::size_t n = p.size(), blocks = (n + block - 1) / block;
   count_.resize(n);
   offset_.resize(n);
@@ -188,12 +187,19 @@ void NeighbourList<Dim>::search_by_cells(const Particles<Dim>& p) {
 }
 
 template <int Dim>
-void NeighbourList<Dim>::count_walls(const Particles<Dim>& p) {
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
+template <class F>
+void NeighbourList<Dim>::for_each_wall_candidate(const Particles<Dim>& p, F&& f) const {
+  for_each_neighbourhood(static_cast<std::ptrdiff_t>(p.size()), [&](std::ptrdiff_t i) {
     if (p.kind[i] == ParticleKind::wall) return;
     for (const std::uint32_t j : of(i))
-      if (p.kind[j] == ParticleKind::wall) std::atomic_ref<std::uint32_t>(count_[j]).fetch_add(1, std::memory_order_relaxed);
+      if (p.kind[j] == ParticleKind::wall) f(static_cast<std::uint32_t>(i), j);
+  });
+}
+
+template <int Dim>
+void NeighbourList<Dim>::count_walls(const Particles<Dim>& p) {
+  for_each_wall_candidate(p, [&](std::uint32_t, std::uint32_t j) {
+    std::atomic_ref<std::uint32_t>(count_[j]).fetch_add(1, std::memory_order_relaxed);
   });
 }
 
@@ -225,16 +231,11 @@ template <int Dim>
 void NeighbourList<Dim>::fill_walls(const Particles<Dim>& p) {
   // Each wall's offset serves as its cursor, then goes back to its start; the candidates are sorted into
   // the cells' order (ascending, as a search from the wall gives them), so that sums over them are the same.
-  const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(p.size());
-  for_each_neighbourhood(n, [&](std::ptrdiff_t i) {
-    if (p.kind[i] == ParticleKind::wall) return;
-    for (const std::uint32_t j : of(i))
-      if (p.kind[j] == ParticleKind::wall) {
-        const std::uint32_t k = std::atomic_ref<std::uint32_t>(offset_[j]).fetch_add(1, std::memory_order_relaxed);
-        blocks_[j / block][k] = static_cast<std::uint32_t>(i);
-      }
+  for_each_wall_candidate(p, [&](std::uint32_t i, std::uint32_t j) {
+    const std::uint32_t k = std::atomic_ref<std::uint32_t>(offset_[j]).fetch_add(1, std::memory_order_relaxed);
+    blocks_[j / block][k] = i;
   });
-  for_each_neighbourhood(n, [&](std::ptrdiff_t j) {
+  for_each_neighbourhood(static_cast<std::ptrdiff_t>(p.size()), [&](std::ptrdiff_t j) {
     if (p.kind[j] != ParticleKind::wall) return;
     offset_[j] -= count_[j];
     std::uint32_t* first = blocks_[j / block].data() + offset_[j];

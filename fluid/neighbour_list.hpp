@@ -50,6 +50,9 @@ class NeighbourList {
   void count_walls(const Particles<Dim>& p);       // a wall's: the water and owners that have it
   void place_walls(const Particles<Dim>& p);
   void fill_walls(const Particles<Dim>& p);
+  // f(i, j) for every wall candidate j of every particle i that is not a wall
+  template <class F>
+  void for_each_wall_candidate(const Particles<Dim>& p, F&& f) const;
   // Calls f(k, j) for the k-th candidate j of particle i, in the cells' order; returns their count.
   template <class Visit>
   std::uint32_t for_each_candidate(const Particles<Dim>& p, std::ptrdiff_t i, Visit&& f) const;
